@@ -3,8 +3,10 @@
 
 pub mod aero;
 pub mod analysis;
+pub mod api;
 pub mod jobs;
 pub mod model;
 pub mod reference;
+pub mod store;
 pub mod structure;
 pub mod study;

@@ -166,6 +166,29 @@ pub struct RunResult {
     pub diagnostics: super::gust_response::RunDiagnostics,
 }
 
+impl RunResult {
+    /// The peaks and diagnostics of a completed gust run from its trim.
+    pub fn new(trim: &TrimReport, response: &GustResponse) -> RunResult {
+        RunResult {
+            kinematics: response.kinematics,
+            trim: trim.clone(),
+            stations: response
+                .peaks
+                .iter()
+                .map(|p| StationResult {
+                    station: p.name.clone(),
+                    one_g: p.one_g,
+                    max: p.max.value,
+                    max_time: p.max.time,
+                    min: p.min.value,
+                    min_time: p.min.time,
+                })
+                .collect(),
+            diagnostics: response.diagnostics,
+        }
+    }
+}
+
 /// Nonlinear increment Δ = M_NL − M_L of a station's peaks.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Increment {
@@ -241,23 +264,7 @@ pub fn run_analysis(
             .map_err(|source| AnalysisError::Trim { kinematics, source })?;
         let r = gust_response(model, &system, &t, encounter, &options)
             .map_err(|source| AnalysisError::GustRun { kinematics, source })?;
-        runs.push(RunResult {
-            kinematics,
-            trim: t.report.clone(),
-            stations: r
-                .peaks
-                .iter()
-                .map(|p| StationResult {
-                    station: p.name.clone(),
-                    one_g: p.one_g,
-                    max: p.max.value,
-                    max_time: p.max.time,
-                    min: p.min.value,
-                    min_time: p.min.time,
-                })
-                .collect(),
-            diagnostics: r.diagnostics,
-        });
+        runs.push(RunResult::new(&t.report, &r));
         histories.push(r);
     }
     let nonlinear_increment = match runs.as_slice() {

@@ -7,6 +7,7 @@ mod generate;
 mod model;
 mod plot;
 mod run;
+mod service;
 mod study;
 
 use std::path::PathBuf;
@@ -39,6 +40,27 @@ enum Command {
     Study(study::StudyArgs),
     /// Measure solver cost (run with --release).
     Bench(bench::BenchArgs),
+    /// Serve the REST API (and compute runs on this machine's cores).
+    Serve(service::ServeArgs),
+    /// Join the database queue as a compute-only process.
+    Worker {
+        #[command(flatten)]
+        database: service::DatabaseArgs,
+        #[command(flatten)]
+        worker: service::WorkerArgs,
+    },
+    /// Bring the database to the latest schema.
+    Migrate {
+        #[command(flatten)]
+        database: service::DatabaseArgs,
+    },
+    /// Manage API keys.
+    Keys {
+        #[command(flatten)]
+        database: service::DatabaseArgs,
+        #[command(subcommand)]
+        command: service::KeysCommand,
+    },
     /// Print a JSON Schema of an exchange format.
     Schema {
         #[arg(value_enum)]
@@ -86,6 +108,8 @@ pub enum CliError {
     Summary(#[from] flexloads::analysis::SummaryError),
     #[error("benchmark failed: {0}")]
     Bench(String),
+    #[error("{0}")]
+    Service(String),
 }
 
 /// Runs one command; `Ok` carries the exit status (1 for an invalid model).
@@ -107,6 +131,10 @@ pub fn run(cli: Cli) -> Result<ExitCode, CliError> {
         Command::Run(args) => run::run(&args),
         Command::Study(args) => study::run(&args),
         Command::Flutter(args) => flutter::run(&args),
+        Command::Serve(args) => service::serve_command(&args),
+        Command::Worker { database, worker } => service::worker_command(&database, &worker),
+        Command::Migrate { database } => service::migrate_command(&database),
+        Command::Keys { database, command } => service::keys_command(&database, &command),
         Command::Schema {
             format: SchemaFormat::StickModel,
         } => {

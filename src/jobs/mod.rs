@@ -1,11 +1,25 @@
-//! Jobs: running many analyses (DESIGN §9). Today: a local pool of compute threads for batch
-//! studies from the CLI; the database queue and remote workers join here with the service.
+//! Jobs: running analyses (DESIGN §9). A local pool of compute threads for batch studies from
+//! the CLI; the service's worker pool that claims runs from the database queue with leases;
+//! the translation of submissions into runs and of finished runs into study results.
 //!
-//! Must not: do numerics itself (it calls `analysis`/`study`), or run CPU-heavy work on async
-//! runtime threads.
+//! Must not: do numerics itself (it calls `analysis`/`study`), parse HTTP, or run CPU-heavy
+//! work on async runtime threads.
 
+mod executor;
 mod local_pool;
+mod run_spec;
+mod study_finish;
 mod study_runner;
+mod submission;
+mod worker;
 
+pub use executor::{DesignPointCache, QUANTITIES, RunOutput, execute};
 pub use local_pool::{default_threads, run_parallel};
+pub use run_spec::{CanonicalModel, RunSpec, kinematics_name, new_run};
+pub use study_finish::{StudyOutcome, finish_study};
 pub use study_runner::{AnalysisFailure, StudyRun, StudyRunError, run_study, study_results};
+pub use submission::{
+    PlannedStudy, SubmissionError, SubmissionLimits, UploadedModel, analysis_runs, prepare_upload,
+    study_runs, validate_upload,
+};
+pub use worker::{WorkerConfig, WorkerPool, WorkerStats};

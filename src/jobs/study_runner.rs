@@ -46,7 +46,7 @@ pub enum StudyRunError {
 
 /// The wing-root station of a model: `wing_root_right` if present, else the first station whose
 /// name starts with `wing_root`, else the first station.
-fn root_station(names: &[String]) -> Option<String> {
+pub(crate) fn root_station(names: &[String]) -> Option<String> {
     names
         .iter()
         .find(|n| *n == "wing_root_right")

@@ -204,56 +204,12 @@ impl StudyDefinition {
                 &format!("\"{STUDY_SCHEMA}\""),
             ));
         }
-        let f = &self.flight;
-        let positive = |x: f64| x.is_finite() && x > 0.0;
+        check_flight_and_options(&self.flight, &self.options)?;
         require(
-            positive(f.density),
-            "$.flight.density",
-            f.density,
-            "a positive density",
-        )?;
-        require(
-            positive(f.airspeed),
-            "$.flight.airspeed",
-            f.airspeed,
-            "a positive airspeed",
-        )?;
-        require(
-            f.load_factor.is_finite(),
-            "$.flight.load_factor",
-            f.load_factor,
-            "a finite load factor",
-        )?;
-        require(
-            positive(self.allowable_error),
+            self.allowable_error.is_finite() && self.allowable_error > 0.0,
             "$.allowable_error",
             self.allowable_error,
             "a positive fraction of the baseline peak",
-        )?;
-        let o = &self.options;
-        require(
-            positive(o.step),
-            "$.options.step",
-            o.step,
-            "a positive time step",
-        )?;
-        require(
-            positive(o.duration),
-            "$.options.duration",
-            o.duration,
-            "a positive duration",
-        )?;
-        require(
-            (0.0..=1.0).contains(&o.spectral_radius),
-            "$.options.spectral_radius",
-            o.spectral_radius,
-            "a spectral radius in [0, 1]",
-        )?;
-        require(
-            o.damping_ratio.is_finite() && o.damping_ratio >= 0.0,
-            "$.options.damping_ratio",
-            o.damping_ratio,
-            "a non-negative damping ratio",
         )?;
         if self.parameters.is_empty() {
             return Err(invalid("$.parameters", "[]", "at least one parameter"));
@@ -420,4 +376,58 @@ impl ParameterRange {
         }
         Ok(grid)
     }
+}
+
+/// Checks a flight condition (`$.flight`) and solver options (`$.options`) as every analysis
+/// needs them: positive density, airspeed, step and duration, ρ∞ in [0, 1], ζ ≥ 0.
+pub fn check_flight_and_options(
+    flight: &FlightSpec,
+    options: &AnalysisOptions,
+) -> Result<(), StudyError> {
+    let f = flight;
+    let positive = |x: f64| x.is_finite() && x > 0.0;
+    require(
+        positive(f.density),
+        "$.flight.density",
+        f.density,
+        "a positive density",
+    )?;
+    require(
+        positive(f.airspeed),
+        "$.flight.airspeed",
+        f.airspeed,
+        "a positive airspeed",
+    )?;
+    require(
+        f.load_factor.is_finite(),
+        "$.flight.load_factor",
+        f.load_factor,
+        "a finite load factor",
+    )?;
+    let o = options;
+    require(
+        positive(o.step),
+        "$.options.step",
+        o.step,
+        "a positive time step",
+    )?;
+    require(
+        positive(o.duration),
+        "$.options.duration",
+        o.duration,
+        "a positive duration",
+    )?;
+    require(
+        (0.0..=1.0).contains(&o.spectral_radius),
+        "$.options.spectral_radius",
+        o.spectral_radius,
+        "a spectral radius in [0, 1]",
+    )?;
+    require(
+        o.damping_ratio.is_finite() && o.damping_ratio >= 0.0,
+        "$.options.damping_ratio",
+        o.damping_ratio,
+        "a non-negative damping ratio",
+    )?;
+    Ok(())
 }

@@ -14,13 +14,13 @@ mod wing_box;
 pub use apply::{AppliedModel, DeltaOutcome, apply};
 pub use definition::{
     Cs25Sweep, DEFAULT_ALLOWABLE_ERROR, ExpandedGust, MAX_POINTS_PER_PARAMETER, ParameterRange,
-    STEP_TOLERANCE, STUDY_SCHEMA, StudyDefinition, StudyError,
+    STEP_TOLERANCE, STUDY_SCHEMA, StudyDefinition, StudyError, check_flight_and_options,
 };
 pub use delta::{DesignDelta, Parameter, SectionProperty, names};
 pub use error::DeltaError;
 pub use plan::{
     CODE_VERSION, DesignPoint, KINEMATICS, Member, ParameterPlan, PlannedAnalysis, StudyPlan,
-    fnv1a_64, plan,
+    canonical_analysis, fnv1a_64, plan,
 };
 pub use results::{
     DesignPointResult, GoverningPeak, GustPeaks, ParameterResult, PeakChange, PeakPair, PeaksError,

@@ -157,16 +157,13 @@ impl StudyPlan {
     /// The canonical document whose FNV-1a-64 is the analysis key.
     pub fn canonical_json(&self, analysis: usize) -> String {
         let a = &self.analyses[analysis];
-        let mut out = Vec::new();
-        write_prefix(&mut out, &self.models[a.design_point]);
-        write_suffix(
-            &mut out,
+        canonical_analysis(
+            &self.models[a.design_point],
             &self.flight,
             &self.gusts[a.gust].spec,
             &self.options,
             a.kinematics,
-        );
-        String::from_utf8(out).unwrap_or_default()
+        )
     }
 
     /// A self-contained request (inline model) that runs analysis `analysis`.
@@ -184,6 +181,20 @@ impl StudyPlan {
             options: self.options,
         }
     }
+}
+
+/// The canonical document of one analysis (`model` in SI): the content that identifies it.
+pub fn canonical_analysis(
+    model: &StickModel,
+    flight: &FlightSpec,
+    gust: &crate::analysis::GustSpec,
+    options: &AnalysisOptions,
+    kinematics: Kinematics,
+) -> String {
+    let mut out = Vec::new();
+    write_prefix(&mut out, model);
+    write_suffix(&mut out, flight, gust, options, kinematics);
+    String::from_utf8(out).unwrap_or_default()
 }
 
 fn write_prefix<W: Write>(out: &mut W, model: &StickModel) {

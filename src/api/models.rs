@@ -1,0 +1,164 @@
+//! `/v1/models`: upload (validated, canonicalised to SI, stored once per content hash),
+//! validate-only, get, list, and the canonical document.
+
+use axum::Json;
+use axum::extract::{Path, State};
+use axum::http::{StatusCode, header};
+use axum::response::IntoResponse;
+use serde::Deserialize;
+use serde_json::{Value, json};
+
+use super::AppState;
+use super::error::{ApiError, ApiResult};
+use super::extract::{Caller, JsonBody, QueryParams};
+use crate::jobs::{prepare_upload, validate_upload};
+use crate::model::StickModel;
+use crate::store::{ModelRow, Page};
+
+/// Paging of a listing: `?limit=&offset=`.
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PageQuery {
+    pub limit: Option<i64>,
+    pub offset: Option<i64>,
+}
+
+impl PageQuery {
+    pub fn page(&self, max: i64) -> ApiResult<Page> {
+        let limit = self.limit.unwrap_or(50);
+        let offset = self.offset.unwrap_or(0);
+        if !(1..=max).contains(&limit) {
+            return Err(ApiError::bad_request(
+                "invalid_query",
+                format!("limit must be in 1..={max}, found {limit}"),
+            )
+            .at("?limit"));
+        }
+        if offset < 0 {
+            return Err(ApiError::bad_request("invalid_query", "offset must be ≥ 0").at("?offset"));
+        }
+        Ok(Page { limit, offset })
+    }
+}
+
+/// Runs CPU-bound work on the blocking pool.
+pub async fn blocking<T: Send + 'static>(f: impl FnOnce() -> T + Send + 'static) -> ApiResult<T> {
+    tokio::task::spawn_blocking(f)
+        .await
+        .map_err(|e| ApiError::internal(format!("preparation task failed: {e}")))
+}
+
+pub fn model_view(row: &ModelRow, with_summary: bool) -> Value {
+    let mut v = json!({
+        "id": row.id,
+        "name": row.name,
+        "content_hash": row.content_hash,
+        "created_at": row.created_at,
+    });
+    if with_summary {
+        v["summary"] = serde_json::from_str(&row.summary).unwrap_or(Value::Null);
+    }
+    v
+}
+
+pub async fn create(
+    State(s): State<AppState>,
+    Caller(tenant): Caller,
+    JsonBody(model): JsonBody<StickModel>,
+) -> ApiResult<impl IntoResponse> {
+    let row = store_model(&s, &tenant.id, model).await?;
+    let status = if row.1 {
+        StatusCode::CREATED
+    } else {
+        StatusCode::OK
+    };
+    let location = format!("/v1/models/{}", row.0.id);
+    Ok((
+        status,
+        [(header::LOCATION, location)],
+        Json(model_view(&row.0, true)),
+    ))
+}
+
+/// Validates, canonicalises and stores `model` for `tenant`; (row, created).
+pub async fn store_model(
+    s: &AppState,
+    tenant: &str,
+    model: StickModel,
+) -> ApiResult<(ModelRow, bool)> {
+    let limits = s.limits.submission;
+    let up = blocking(move || prepare_upload(model, &limits)).await??;
+    let summary = serde_json::to_string(&up.summary).unwrap_or_else(|_| "null".into());
+    let stored = s
+        .store
+        .put_model(
+            tenant,
+            &up.name,
+            &up.canonical.hash,
+            &up.canonical.document,
+            &summary,
+        )
+        .await?;
+    Ok((stored.row, stored.created))
+}
+
+pub async fn validate(
+    State(s): State<AppState>,
+    Caller(_): Caller,
+    JsonBody(model): JsonBody<StickModel>,
+) -> ApiResult<Json<Value>> {
+    let limits = s.limits.submission;
+    let (validated, summary) = blocking(move || validate_upload(model, &limits)).await??;
+    Ok(Json(json!({
+        "valid": true,
+        "name": validated.model().name,
+        "warnings": validated.warnings(),
+        "summary": summary,
+    })))
+}
+
+pub async fn get_one(
+    State(s): State<AppState>,
+    Caller(tenant): Caller,
+    Path(id): Path<String>,
+) -> ApiResult<Json<Value>> {
+    let row = s
+        .store
+        .model(&tenant.id, &id)
+        .await?
+        .ok_or_else(|| ApiError::not_found("model", &id))?;
+    Ok(Json(model_view(&row, true)))
+}
+
+pub async fn document(
+    State(s): State<AppState>,
+    Caller(tenant): Caller,
+    Path(id): Path<String>,
+) -> ApiResult<impl IntoResponse> {
+    let row = s
+        .store
+        .model(&tenant.id, &id)
+        .await?
+        .ok_or_else(|| ApiError::not_found("model", &id))?;
+    let doc = s
+        .store
+        .document(&row.content_hash)
+        .await?
+        .ok_or_else(|| ApiError::internal("the model's document is missing"))?;
+    Ok(([(header::CONTENT_TYPE, "application/json")], doc))
+}
+
+pub async fn list(
+    State(s): State<AppState>,
+    Caller(tenant): Caller,
+    QueryParams(q): QueryParams<PageQuery>,
+) -> ApiResult<Json<Value>> {
+    let page = q.page(s.limits.max_page)?;
+    let (rows, total) = s.store.models(&tenant.id, page).await?;
+    Ok(Json(json!({
+        "items": rows.iter().map(|r| model_view(r, false)).collect::<Vec<_>>(),
+        "total": total,
+        "limit": page.limit,
+        "offset": page.offset,
+    })))
+}

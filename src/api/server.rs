@@ -1,0 +1,118 @@
+//! Starting the service: connect the store (migrations applied), decide who may call (a
+//! loopback server may run without keys; any other address requires them), start the worker
+//! pool on plain threads, serve HTTP until SIGINT/SIGTERM, then let running runs finish.
+
+use std::net::SocketAddr;
+use std::sync::Arc;
+
+use tokio::net::TcpListener;
+
+use super::{AppState, Metrics, ServiceLimits, router};
+use crate::jobs::{WorkerConfig, WorkerPool};
+use crate::store::{DEFAULT_MAX_QUEUED_RUNS, LOCAL_TENANT, Store, StoreError, redact};
+
+/// How to run the server.
+#[derive(Debug, Clone)]
+pub struct ServeConfig {
+    pub bind: SocketAddr,
+    pub database_url: String,
+    /// Worker configuration; `threads == 0` serves the API only (remote workers compute).
+    pub worker: WorkerConfig,
+    /// Require an API key on every request even on loopback.
+    pub require_keys: bool,
+    pub limits: ServiceLimits,
+}
+
+/// Why the server did not start or stopped.
+#[derive(Debug, thiserror::Error)]
+pub enum ServeError {
+    #[error(transparent)]
+    Store(#[from] StoreError),
+    #[error("binding {0}: {1}")]
+    Bind(SocketAddr, std::io::Error),
+    #[error(
+        "binding {0} (not loopback) requires API keys and none is active: create one with `flexloads keys create --tenant NAME`"
+    )]
+    NoKeys(SocketAddr),
+    #[error("server: {0}")]
+    Io(#[from] std::io::Error),
+}
+
+/// Resolves on SIGINT or SIGTERM.
+pub async fn shutdown_signal() {
+    let ctrl_c = async {
+        let _ = tokio::signal::ctrl_c().await;
+    };
+    #[cfg(unix)]
+    let term = async {
+        match tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate()) {
+            Ok(mut s) => {
+                s.recv().await;
+            }
+            Err(_) => std::future::pending::<()>().await,
+        }
+    };
+    #[cfg(not(unix))]
+    let term = std::future::pending::<()>();
+    tokio::select! {
+        _ = ctrl_c => {},
+        _ = term => {},
+    }
+}
+
+/// Runs the service until a shutdown signal.
+pub async fn serve(config: ServeConfig) -> Result<(), ServeError> {
+    let store = Store::connect(&config.database_url).await?;
+    let loopback = config.bind.ip().is_loopback();
+    let require_keys = config.require_keys || !loopback;
+    if !loopback {
+        let keys = store.list_keys().await?;
+        if !keys.iter().any(|k| k.revoked_at.is_none()) {
+            return Err(ServeError::NoKeys(config.bind));
+        }
+    }
+    let anonymous = if require_keys {
+        None
+    } else {
+        Some(
+            store
+                .ensure_tenant(LOCAL_TENANT, DEFAULT_MAX_QUEUED_RUNS)
+                .await?,
+        )
+    };
+    let listener = TcpListener::bind(config.bind)
+        .await
+        .map_err(|e| ServeError::Bind(config.bind, e))?;
+    let addr = listener.local_addr()?;
+    let pool = (config.worker.threads > 0).then(|| {
+        WorkerPool::start(
+            store.clone(),
+            tokio::runtime::Handle::current(),
+            config.worker.clone(),
+        )
+    });
+    let state = AppState {
+        store: store.clone(),
+        limits: config.limits,
+        anonymous,
+        metrics: Arc::new(Metrics::default()),
+        workers: pool.as_ref().map(|p| p.stats.clone()),
+    };
+    tracing::info!(
+        %addr,
+        database = %redact(&config.database_url),
+        keys = if require_keys { "required" } else { "optional (loopback)" },
+        workers = config.worker.threads,
+        "serving"
+    );
+    // The line scripts and tests wait for (the port may have been chosen by the OS).
+    println!("flexloads listening on http://{addr}");
+    axum::serve(listener, router(state))
+        .with_graceful_shutdown(shutdown_signal())
+        .await?;
+    if let Some(pool) = pool {
+        let _ = tokio::task::spawn_blocking(move || pool.shutdown()).await;
+    }
+    store.close().await;
+    Ok(())
+}

@@ -1,0 +1,177 @@
+//! Executes queued runs: trim and gust response of one [`RunSpec`], with the design point's
+//! validated model, aeroelastic set-up (structure, strips, modal damping) and trims shared by
+//! every run of the same model and flight through a small process-wide cache.
+
+use std::collections::VecDeque;
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::sync::{Arc, Mutex, OnceLock};
+
+use super::run_spec::RunSpec;
+use crate::analysis::{
+    AeroelasticModel, FlightPoint, GustResponse, GustRunOptions, RunResult, STANDARD_GRAVITY,
+    TrimOptions, TrimState, gust_response, trim,
+};
+use crate::model::{StickModel, ValidatedModel};
+use crate::store::SeriesSet;
+use crate::structure::Kinematics;
+
+/// A completed run: peaks and diagnostics, and the time histories.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunOutput {
+    pub result: RunResult,
+    pub histories: SeriesSet,
+}
+
+/// A design point ready to run gusts on.
+struct PreparedPoint {
+    model: ValidatedModel,
+    system: AeroelasticModel,
+    /// Linear and nonlinear trims, computed on first use.
+    trims: [OnceLock<Result<TrimState, String>>; 2],
+}
+
+type Slot = Arc<OnceLock<Result<Arc<PreparedPoint>, String>>>;
+
+/// The last few prepared design points, keyed by model hash, flight and set-up options.
+pub struct DesignPointCache {
+    capacity: usize,
+    slots: Mutex<VecDeque<(String, Slot)>>,
+}
+
+impl DesignPointCache {
+    pub fn new(capacity: usize) -> DesignPointCache {
+        DesignPointCache {
+            capacity: capacity.max(1),
+            slots: Mutex::new(VecDeque::new()),
+        }
+    }
+
+    fn slot(&self, key: &str) -> Slot {
+        let mut slots = match self.slots.lock() {
+            Ok(s) => s,
+            Err(poisoned) => poisoned.into_inner(),
+        };
+        if let Some(i) = slots.iter().position(|(k, _)| k == key) {
+            if let Some(entry) = slots.remove(i) {
+                let slot = entry.1.clone();
+                slots.push_back(entry);
+                return slot;
+            }
+        }
+        let slot: Slot = Arc::new(OnceLock::new());
+        slots.push_back((key.to_string(), slot.clone()));
+        while slots.len() > self.capacity {
+            slots.pop_front();
+        }
+        slot
+    }
+}
+
+fn flight_point(spec: &RunSpec) -> FlightPoint {
+    FlightPoint {
+        density: spec.flight.density,
+        airspeed: spec.flight.airspeed,
+        load_factor: spec.flight.load_factor,
+        gravity: STANDARD_GRAVITY,
+    }
+}
+
+fn prepare(document: &str, spec: &RunSpec) -> Result<PreparedPoint, String> {
+    let model = StickModel::from_json_str(document)
+        .and_then(StickModel::validate)
+        .map_err(|e| format!("model: {e}"))?;
+    let system = AeroelasticModel::new(
+        &model,
+        flight_point(spec),
+        spec.options.damping_ratio,
+        spec.options.vlm_correction,
+    )
+    .map_err(|e| format!("aeroelastic model: {e}"))?;
+    Ok(PreparedPoint {
+        model,
+        system,
+        trims: [OnceLock::new(), OnceLock::new()],
+    })
+}
+
+fn slot_index(k: Kinematics) -> usize {
+    usize::from(k == Kinematics::Nonlinear)
+}
+
+/// Runs `spec` on the model with content hash `model_hash`; `document` loads the canonical
+/// model text on a cache miss. A solver failure or a panic becomes the stated reason.
+pub fn execute(
+    cache: &DesignPointCache,
+    model_hash: &str,
+    document: impl FnOnce() -> Result<String, String>,
+    spec: &RunSpec,
+) -> Result<RunOutput, String> {
+    let key = format!(
+        "{model_hash}|{}|{}|{}",
+        serde_json::to_string(&spec.flight).unwrap_or_default(),
+        spec.options.damping_ratio,
+        spec.options.vlm_correction
+    );
+    let outcome = catch_unwind(AssertUnwindSafe(|| {
+        let slot = cache.slot(&key);
+        let point = slot
+            .get_or_init(|| document().and_then(|d| prepare(&d, spec)).map(Arc::new))
+            .clone()?;
+        let k = spec.kinematics;
+        let t = point.trims[slot_index(k)]
+            .get_or_init(|| {
+                trim(&point.system, k, &TrimOptions::default())
+                    .map_err(|e| format!("trim ({}): {e}", super::kinematics_name(k)))
+            })
+            .as_ref()
+            .map_err(Clone::clone)?;
+        let encounter = spec
+            .gust
+            .encounter(spec.flight.airspeed)
+            .map_err(|e| format!("gust: {e}"))?;
+        let options = GustRunOptions {
+            step: spec.options.step,
+            duration: spec.options.duration,
+            spectral_radius: spec.options.spectral_radius,
+        };
+        let response = gust_response(&point.model, &point.system, t, encounter, &options)
+            .map_err(|e| format!("gust response ({}): {e}", super::kinematics_name(k)))?;
+        Ok(RunOutput {
+            result: RunResult::new(&t.report, &response),
+            histories: histories(&response),
+        })
+    }));
+    match outcome {
+        Ok(r) => r,
+        Err(panic) => Err(format!(
+            "internal error: the solver panicked ({}); please report it",
+            panic
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| panic.downcast_ref::<String>().cloned())
+                .unwrap_or_default()
+        )),
+    }
+}
+
+/// The names of a run's series: `time`, `rigid_plunge`, then `station/quantity`.
+pub const QUANTITIES: [&str; 4] = ["bending_moment", "in_plane_moment", "torsion", "shear"];
+
+fn histories(r: &GustResponse) -> SeriesSet {
+    let mut set = SeriesSet::default();
+    set.names.push("time".into());
+    set.series.push(r.times.clone());
+    set.names.push("rigid_plunge".into());
+    set.series.push(r.rigid_plunge.clone());
+    for s in &r.stations {
+        for (q, values) in
+            QUANTITIES
+                .iter()
+                .zip([&s.bending_moment, &s.in_plane_moment, &s.torsion, &s.shear])
+        {
+            set.names.push(format!("{}/{q}", s.name));
+            set.series.push(values.clone());
+        }
+    }
+    set
+}

@@ -1,0 +1,65 @@
+//! What one queued run is: a canonical model (by content hash) under one flight condition,
+//! gust, set of solver options and kinematics. The run key is the SHA-256 of the canonical
+//! analysis document (`study::canonical_analysis`), so identical analyses are computed once.
+
+use serde::{Deserialize, Serialize};
+
+use crate::analysis::{AnalysisOptions, FlightSpec, GustSpec};
+use crate::model::StickModel;
+use crate::store::{NewRun, sha256_hex};
+use crate::structure::Kinematics;
+use crate::study::canonical_analysis;
+
+/// The specification a worker reads from the queue (the model travels by hash).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunSpec {
+    pub flight: FlightSpec,
+    pub gust: GustSpec,
+    pub options: AnalysisOptions,
+    pub kinematics: Kinematics,
+}
+
+/// A model in canonical form: SI units, compact JSON, and its SHA-256.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CanonicalModel {
+    pub hash: String,
+    pub document: String,
+}
+
+impl CanonicalModel {
+    /// `model` must already be in SI (a validated or delta-applied model).
+    pub fn of(model: &StickModel) -> CanonicalModel {
+        // The crate's own types always serialise.
+        let document = serde_json::to_string(model).unwrap_or_default();
+        CanonicalModel {
+            hash: sha256_hex(document.as_bytes()),
+            document,
+        }
+    }
+}
+
+/// The queue row of `spec` on `model`.
+pub fn new_run(model: &StickModel, model_hash: &str, spec: &RunSpec) -> NewRun {
+    let canonical = canonical_analysis(
+        model,
+        &spec.flight,
+        &spec.gust,
+        &spec.options,
+        spec.kinematics,
+    );
+    NewRun {
+        key: sha256_hex(canonical.as_bytes()),
+        model_hash: model_hash.to_string(),
+        spec: serde_json::to_string(spec).unwrap_or_default(),
+        kinematics: kinematics_name(spec.kinematics).to_string(),
+    }
+}
+
+/// `linear` or `nonlinear`.
+pub fn kinematics_name(k: Kinematics) -> &'static str {
+    match k {
+        Kinematics::Linear => "linear",
+        Kinematics::Nonlinear => "nonlinear",
+    }
+}

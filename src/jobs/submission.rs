@@ -1,0 +1,291 @@
+//! Turning submitted documents into stored work: a model upload into its canonical form and
+//! summary, an analysis request or a study definition into the runs to enqueue. CPU-bound (a
+//! study plan applies and validates every design point's deltas): call it off the async
+//! threads.
+
+use std::collections::BTreeMap;
+
+use serde::Serialize;
+
+use super::run_spec::{CanonicalModel, RunSpec, new_run};
+use crate::analysis::{AnalysisRequest, KinematicsChoice, ModelSummary, SUMMARY_MODES};
+use crate::model::{ModelError, StickModel, ValidatedModel, ValidationIssue};
+use crate::store::NewRun;
+use crate::structure::Kinematics;
+use crate::study::{
+    DeltaError, KINEMATICS, StudyDefinition, StudyError, check_flight_and_options, plan,
+};
+
+/// Bounds on what one request may ask for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SubmissionLimits {
+    pub max_nodes: usize,
+    pub max_elements: usize,
+    /// Most time steps of one run (duration / step).
+    pub max_steps: usize,
+    /// Most unique analyses of one study.
+    pub max_study_runs: usize,
+}
+
+impl Default for SubmissionLimits {
+    fn default() -> Self {
+        SubmissionLimits {
+            max_nodes: 5000,
+            max_elements: 5000,
+            max_steps: 100_000,
+            max_study_runs: 5000,
+        }
+    }
+}
+
+/// A problem with a submission, located by JSON path.
+#[derive(Debug, Clone, PartialEq, Serialize, thiserror::Error)]
+pub enum SubmissionError {
+    /// The model does not parse or validate: every issue with its path.
+    #[error("the model is invalid ({} issue(s))", .0.len())]
+    Model(Vec<ValidationIssue>),
+    /// A value beyond a service limit.
+    #[error("{path}: {found} exceeds the limit {limit}")]
+    TooLarge {
+        path: String,
+        limit: usize,
+        found: usize,
+    },
+    /// Any other invalid value.
+    #[error("{path}: expected {expected}, found {found}")]
+    Invalid {
+        path: String,
+        expected: String,
+        found: String,
+    },
+}
+
+impl SubmissionError {
+    fn from_study(e: StudyError, prefix: &str) -> SubmissionError {
+        let path = e.path().replacen('$', prefix, 1);
+        match e {
+            StudyError::Delta { source, value, .. } => match &source {
+                DeltaError::BaselineInvalid { issues }
+                | DeltaError::MakesModelInvalid { issues, .. } => SubmissionError::Model(
+                    issues
+                        .iter()
+                        .cloned()
+                        .map(|mut i| {
+                            i.path = format!("{path} (at value {value}): {}", i.path);
+                            i
+                        })
+                        .collect(),
+                ),
+                _ => SubmissionError::Invalid {
+                    path,
+                    expected: "a delta that can be applied".into(),
+                    found: source.to_string(),
+                },
+            },
+            StudyError::InvalidValue {
+                found, expected, ..
+            } => SubmissionError::Invalid {
+                path,
+                expected,
+                found,
+            },
+            other => SubmissionError::Invalid {
+                path,
+                expected: "a valid study definition".into(),
+                found: other.to_string(),
+            },
+        }
+    }
+}
+
+/// A model ready to store.
+#[derive(Debug, Clone, PartialEq)]
+pub struct UploadedModel {
+    pub name: String,
+    pub canonical: CanonicalModel,
+    pub summary: ModelSummary,
+}
+
+fn check_size(model: &StickModel, limits: &SubmissionLimits) -> Result<(), SubmissionError> {
+    let nodes: usize = model.components.iter().map(|c| c.nodes.len()).sum();
+    let elements: usize = model.components.iter().map(|c| c.elements.len()).sum();
+    if nodes > limits.max_nodes {
+        return Err(SubmissionError::TooLarge {
+            path: "$.components[*].nodes".into(),
+            limit: limits.max_nodes,
+            found: nodes,
+        });
+    }
+    if elements > limits.max_elements {
+        return Err(SubmissionError::TooLarge {
+            path: "$.components[*].elements".into(),
+            limit: limits.max_elements,
+            found: elements,
+        });
+    }
+    Ok(())
+}
+
+/// Parses, bounds and validates a model document, and computes its summary.
+pub fn validate_upload(
+    model: StickModel,
+    limits: &SubmissionLimits,
+) -> Result<(ValidatedModel, ModelSummary), SubmissionError> {
+    check_size(&model, limits)?;
+    let validated = model
+        .validate()
+        .map_err(|e: ModelError| SubmissionError::Model(e.issues()))?;
+    let summary =
+        ModelSummary::compute(&validated, SUMMARY_MODES).map_err(|e| SubmissionError::Invalid {
+            path: "$".into(),
+            expected: "a model whose structure can be assembled and its modes computed".into(),
+            found: e.to_string(),
+        })?;
+    Ok((validated, summary))
+}
+
+/// The canonical form and summary of an uploaded model.
+pub fn prepare_upload(
+    model: StickModel,
+    limits: &SubmissionLimits,
+) -> Result<UploadedModel, SubmissionError> {
+    let (validated, summary) = validate_upload(model, limits)?;
+    Ok(UploadedModel {
+        name: validated.model().name.clone(),
+        canonical: CanonicalModel::of(validated.model()),
+        summary,
+    })
+}
+
+fn check_steps(
+    spec_duration: f64,
+    step: f64,
+    limits: &SubmissionLimits,
+) -> Result<(), SubmissionError> {
+    let steps = (spec_duration / step).ceil();
+    if !(steps <= limits.max_steps as f64) {
+        return Err(SubmissionError::TooLarge {
+            path: "$.options.duration".into(),
+            limit: limits.max_steps,
+            found: if steps.is_finite() {
+                steps as usize
+            } else {
+                usize::MAX
+            },
+        });
+    }
+    Ok(())
+}
+
+/// The runs of an analysis request on a stored baseline model (SI, valid).
+pub fn analysis_runs(
+    request: &AnalysisRequest,
+    model: &StickModel,
+    model_hash: &str,
+    limits: &SubmissionLimits,
+) -> Result<Vec<NewRun>, SubmissionError> {
+    if request.schema != crate::analysis::ANALYSIS_SCHEMA {
+        return Err(SubmissionError::Invalid {
+            path: "$.schema".into(),
+            expected: format!("\"{}\"", crate::analysis::ANALYSIS_SCHEMA),
+            found: format!("\"{}\"", request.schema),
+        });
+    }
+    check_flight_and_options(&request.flight, &request.options)
+        .map_err(|e| SubmissionError::from_study(e, "$"))?;
+    check_steps(request.options.duration, request.options.step, limits)?;
+    request
+        .gust
+        .encounter(request.flight.airspeed)
+        .map_err(|e| SubmissionError::Invalid {
+            path: "$.gust".into(),
+            expected: "a valid 1-cos gust".into(),
+            found: e.to_string(),
+        })?;
+    let kinds: &[Kinematics] = match request.kinematics {
+        KinematicsChoice::Linear => &[Kinematics::Linear],
+        KinematicsChoice::Nonlinear => &[Kinematics::Nonlinear],
+        KinematicsChoice::Both => &KINEMATICS,
+    };
+    Ok(kinds
+        .iter()
+        .map(|&kinematics| {
+            new_run(
+                model,
+                model_hash,
+                &RunSpec {
+                    flight: request.flight,
+                    gust: request.gust,
+                    options: request.options,
+                    kinematics,
+                },
+            )
+        })
+        .collect())
+}
+
+/// A study expanded into stored work.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlannedStudy {
+    /// Canonical models of the design points (baseline included).
+    pub documents: Vec<CanonicalModel>,
+    /// Analysis index of the plan and its run, in plan order.
+    pub runs: Vec<(i64, NewRun)>,
+    /// Analyses of the definition computed once for several design points.
+    pub shared_in_plan: i64,
+    /// Parameter names the study varies.
+    pub parameters: Vec<String>,
+}
+
+/// Plans `study` about the stored baseline `model`.
+pub fn study_runs(
+    study: &StudyDefinition,
+    model: &StickModel,
+    limits: &SubmissionLimits,
+) -> Result<PlannedStudy, SubmissionError> {
+    let planned = plan(study, model).map_err(|e| SubmissionError::from_study(e, "$"))?;
+    check_steps(study.options.duration, study.options.step, limits)?;
+    if planned.analyses.len() > limits.max_study_runs {
+        return Err(SubmissionError::TooLarge {
+            path: "$.parameters".into(),
+            limit: limits.max_study_runs,
+            found: planned.analyses.len(),
+        });
+    }
+    let documents: Vec<CanonicalModel> = planned.models.iter().map(CanonicalModel::of).collect();
+    let runs = planned
+        .analyses
+        .iter()
+        .enumerate()
+        .map(|(i, a)| {
+            let doc = &documents[a.design_point];
+            let spec = RunSpec {
+                flight: planned.flight,
+                gust: planned.gusts[a.gust].spec,
+                options: planned.options,
+                kinematics: a.kinematics,
+            };
+            (
+                i as i64,
+                new_run(&planned.models[a.design_point], &doc.hash, &spec),
+            )
+        })
+        .collect();
+    let names: BTreeMap<String, ()> = study
+        .parameters
+        .iter()
+        .map(|p| {
+            let name = serde_json::to_value(p.parameter)
+                .ok()
+                .and_then(|v| v.as_str().map(str::to_string))
+                .unwrap_or_default();
+            (name, ())
+        })
+        .collect();
+    Ok(PlannedStudy {
+        documents,
+        runs,
+        shared_in_plan: planned.shared_count as i64,
+        parameters: names.into_keys().collect(),
+    })
+}

@@ -1,0 +1,329 @@
+//! The worker pool of the service (DESIGN §9): a fixed number of plain OS threads — never the
+//! async runtime's — that claim runs from the database queue with leases, execute them, write
+//! results only while holding the lease, and finish studies whose last run they completed.
+//! A heartbeat on the runtime renews the leases of the runs in progress; a run whose worker died
+//! is claimed again when its lease expires. Any number of processes (`flexloads worker`) share
+//! one PostgreSQL queue.
+
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, AtomicI64, AtomicU64, AtomicUsize, Ordering};
+use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
+
+use tokio::runtime::Handle;
+
+use super::executor::{DesignPointCache, execute};
+use super::run_spec::RunSpec;
+use super::study_finish::{StudyOutcome, finish_study};
+use crate::store::{ClaimedRun, Store, StudyStatus, encode_series, now_ms};
+
+/// How a worker pool behaves.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WorkerConfig {
+    /// Compute threads (default: the number of cores).
+    pub threads: usize,
+    /// Lease of a claimed run; renewed every third of it while the run computes.
+    pub lease: Duration,
+    /// Wait between claims when the queue is empty.
+    pub poll: Duration,
+    /// Claims of one run before it is failed as abandoned.
+    pub max_attempts: i64,
+    /// Identifies this process in the leases it holds.
+    pub name: String,
+}
+
+impl WorkerConfig {
+    pub fn new(threads: usize) -> WorkerConfig {
+        WorkerConfig {
+            threads,
+            lease: Duration::from_secs(30),
+            poll: Duration::from_millis(200),
+            max_attempts: 3,
+            name: format!(
+                "{}-{}-{}",
+                std::env::var("HOSTNAME").unwrap_or_else(|_| "worker".into()),
+                std::process::id(),
+                crate::store::random_hex(4)
+            ),
+        }
+    }
+}
+
+/// Counters of a pool (exported as metrics).
+#[derive(Debug, Default)]
+pub struct WorkerStats {
+    pub completed: AtomicU64,
+    pub failed: AtomicU64,
+    /// Results discarded because the lease had expired and another worker took the run.
+    pub lost_leases: AtomicU64,
+    pub busy_threads: AtomicUsize,
+    /// Sum of the compute time of completed runs [ms].
+    pub compute_ms: AtomicU64,
+    pub studies_finished: AtomicU64,
+}
+
+/// A running pool; [`WorkerPool::shutdown`] lets each thread finish its current run.
+pub struct WorkerPool {
+    stop: Arc<AtomicBool>,
+    threads: Vec<JoinHandle<()>>,
+    heartbeat: tokio::task::JoinHandle<()>,
+    pub stats: Arc<WorkerStats>,
+    pub config: WorkerConfig,
+}
+
+struct Shared {
+    store: Store,
+    runtime: Handle,
+    config: WorkerConfig,
+    stop: Arc<AtomicBool>,
+    stats: Arc<WorkerStats>,
+    cache: DesignPointCache,
+    last_sweep_ms: AtomicI64,
+}
+
+impl WorkerPool {
+    /// Starts `config.threads` compute threads on `store`; `runtime` runs their database calls.
+    pub fn start(store: Store, runtime: Handle, config: WorkerConfig) -> WorkerPool {
+        let stop = Arc::new(AtomicBool::new(false));
+        let stats = Arc::new(WorkerStats::default());
+        let shared = Arc::new(Shared {
+            store: store.clone(),
+            runtime: runtime.clone(),
+            config: config.clone(),
+            stop: stop.clone(),
+            stats: stats.clone(),
+            cache: DesignPointCache::new(2 * config.threads.max(1)),
+            last_sweep_ms: AtomicI64::new(0),
+        });
+        let threads = (0..config.threads)
+            .filter_map(|i| {
+                let shared = shared.clone();
+                std::thread::Builder::new()
+                    .name(format!("flexloads-compute-{i}"))
+                    .spawn(move || compute_loop(&shared))
+                    .map_err(|e| tracing::error!("cannot start compute thread {i}: {e}"))
+                    .ok()
+            })
+            .collect();
+        let heartbeat = {
+            let stop = stop.clone();
+            let name = config.name.clone();
+            let lease = config.lease;
+            runtime.spawn(async move {
+                let lease_ms = i64::try_from(lease.as_millis()).unwrap_or(i64::MAX);
+                while !stop.load(Ordering::Relaxed) {
+                    tokio::time::sleep(lease / 3).await;
+                    if let Err(e) = store.renew_leases(&name, lease_ms).await {
+                        tracing::warn!("lease renewal failed: {e}");
+                    }
+                }
+            })
+        };
+        tracing::info!(
+            worker = %config.name,
+            threads = config.threads,
+            "worker pool started"
+        );
+        WorkerPool {
+            stop,
+            threads,
+            heartbeat,
+            stats,
+            config,
+        }
+    }
+
+    /// Stops claiming, waits for the runs in progress, stops the heartbeat.
+    pub fn shutdown(self) {
+        self.stop.store(true, Ordering::Relaxed);
+        for t in self.threads {
+            let _ = t.join();
+        }
+        self.heartbeat.abort();
+    }
+}
+
+fn lease_ms(config: &WorkerConfig) -> i64 {
+    i64::try_from(config.lease.as_millis()).unwrap_or(i64::MAX)
+}
+
+fn compute_loop(shared: &Shared) {
+    let c = &shared.config;
+    while !shared.stop.load(Ordering::Relaxed) {
+        let claimed =
+            shared
+                .runtime
+                .block_on(shared.store.claim_run(&c.name, lease_ms(c), c.max_attempts));
+        match claimed {
+            Ok(Some(run)) => {
+                shared.stats.busy_threads.fetch_add(1, Ordering::Relaxed);
+                process(shared, &run);
+                shared.stats.busy_threads.fetch_sub(1, Ordering::Relaxed);
+            }
+            Ok(None) => {
+                sweep(shared);
+                std::thread::sleep(c.poll);
+            }
+            Err(e) => {
+                tracing::warn!("claiming a run failed: {e}");
+                std::thread::sleep(c.poll * 5);
+            }
+        }
+    }
+}
+
+fn process(shared: &Shared, run: &ClaimedRun) {
+    let store = &shared.store;
+    let rt = &shared.runtime;
+    let start = Instant::now();
+    let outcome = match serde_json::from_str::<RunSpec>(&run.spec) {
+        Ok(spec) => execute(
+            &shared.cache,
+            &run.model_hash,
+            || match rt.block_on(store.document(&run.model_hash)) {
+                Ok(Some(d)) => Ok(d),
+                Ok(None) => Err(format!("model document {} is missing", run.model_hash)),
+                Err(e) => Err(format!("loading the model: {e}")),
+            },
+            &spec,
+        ),
+        Err(e) => Err(format!("unreadable run specification: {e}")),
+    };
+    let written = match outcome {
+        Ok(output) => match (
+            serde_json::to_string(&output.result),
+            encode_series(&output.histories),
+        ) {
+            (Ok(result), Ok(blob)) => {
+                let ok = rt.block_on(store.complete_run(run, &result, &blob));
+                if matches!(ok, Ok(true)) {
+                    shared.stats.completed.fetch_add(1, Ordering::Relaxed);
+                    let ms = u64::try_from(start.elapsed().as_millis()).unwrap_or(u64::MAX);
+                    shared.stats.compute_ms.fetch_add(ms, Ordering::Relaxed);
+                }
+                ok
+            }
+            (result, blob) => {
+                let why = match (result.err(), blob.err()) {
+                    (Some(e), _) => e.to_string(),
+                    (_, Some(e)) => e.to_string(),
+                    _ => String::new(),
+                };
+                let reason = format!("the result could not be encoded: {why}");
+                rt.block_on(store.fail_run(run, &reason))
+            }
+        },
+        Err(reason) => {
+            tracing::info!(run = run.id, %reason, "run failed");
+            let ok = rt.block_on(store.fail_run(run, &reason));
+            if matches!(ok, Ok(true)) {
+                shared.stats.failed.fetch_add(1, Ordering::Relaxed);
+            }
+            ok
+        }
+    };
+    match written {
+        Ok(true) => {}
+        Ok(false) => {
+            shared.stats.lost_leases.fetch_add(1, Ordering::Relaxed);
+            tracing::warn!(
+                run = run.id,
+                "lease lost before the result was written; another worker owns the run"
+            );
+            return;
+        }
+        Err(e) => {
+            tracing::warn!(
+                run = run.id,
+                "writing the result failed: {e}; the lease will expire and the run be retried"
+            );
+            return;
+        }
+    }
+    match rt.block_on(store.open_studies_of_run(run.id)) {
+        Ok(studies) => {
+            for (study, tenant) in studies {
+                try_finish(shared, &study, &tenant);
+            }
+        }
+        Err(e) => tracing::warn!("finding the studies of run {}: {e}", run.id),
+    }
+}
+
+/// Finishes every open study whose runs are all done; runs at most every two seconds per
+/// process while idle (a worker killed between its last run and the study's end leaves the
+/// study to this sweep).
+fn sweep(shared: &Shared) {
+    let now = now_ms();
+    let last = shared.last_sweep_ms.load(Ordering::Relaxed);
+    if now - last < 2000
+        || shared
+            .last_sweep_ms
+            .compare_exchange(last, now, Ordering::Relaxed, Ordering::Relaxed)
+            .is_err()
+    {
+        return;
+    }
+    let rt = &shared.runtime;
+    match rt.block_on(shared.store.abandon_exhausted(shared.config.max_attempts)) {
+        Ok(ids) if !ids.is_empty() => {
+            tracing::warn!(?ids, "runs abandoned after repeated lease expiry")
+        }
+        Ok(_) => {}
+        Err(e) => tracing::warn!("abandoning exhausted runs: {e}"),
+    }
+    match rt.block_on(shared.store.open_studies()) {
+        Ok(studies) => {
+            for (study, tenant) in studies {
+                try_finish(shared, &study, &tenant);
+            }
+        }
+        Err(e) => tracing::warn!("listing open studies: {e}"),
+    }
+}
+
+fn try_finish(shared: &Shared, study_id: &str, tenant: &str) {
+    let store = &shared.store;
+    let rt = &shared.runtime;
+    let loaded = rt.block_on(async {
+        let progress = store.study_progress(study_id).await?;
+        if !progress.finished() {
+            return Ok(None);
+        }
+        let Some(study) = store.study(tenant, study_id).await? else {
+            return Ok(None);
+        };
+        let Some(model) = store.model(tenant, &study.model_id).await? else {
+            return Ok(None);
+        };
+        let baseline = store.document(&model.content_hash).await?;
+        let runs = store.study_runs(study_id).await?;
+        Ok::<_, crate::store::StoreError>(Some((study, baseline, runs)))
+    });
+    let (study, baseline, runs) = match loaded {
+        Ok(Some((s, Some(b), r))) => (s, b, r),
+        Ok(_) => return,
+        Err(e) => {
+            tracing::warn!(study = study_id, "loading a finished study: {e}");
+            return;
+        }
+    };
+    let (status, results, error) = match finish_study(&study.definition, &baseline, &runs) {
+        StudyOutcome::Completed { station, results } => {
+            let doc = serde_json::json!({ "station": station, "results": results });
+            (StudyStatus::Completed, Some(doc.to_string()), None)
+        }
+        StudyOutcome::Failed(reason) => (StudyStatus::Failed, None, Some(reason)),
+    };
+    match rt.block_on(store.finish_study(study_id, status, results.as_deref(), error.as_deref())) {
+        Ok(true) => {
+            shared
+                .stats
+                .studies_finished
+                .fetch_add(1, Ordering::Relaxed);
+            tracing::info!(study = study_id, status = status.as_str(), "study finished");
+        }
+        Ok(false) => {}
+        Err(e) => tracing::warn!(study = study_id, "storing the study outcome: {e}"),
+    }
+}

@@ -1,0 +1,336 @@
+//! The run queue. A run is one unique analysis of a tenant (content key `run_key`); workers
+//! claim queued runs with a lease (PostgreSQL: `FOR UPDATE SKIP LOCKED`, so any number of
+//! worker processes share the queue; SQLite serialises writers), renew it while computing, and
+//! write the result only while they still hold it — a run whose lease expired is claimed again
+//! and its result is stored exactly once.
+
+use sqlx::AnyConnection;
+use sqlx::Row;
+
+use super::{Backend, Page, Store, StoreError, now_ms, random_hex};
+
+/// Where a run is in its life.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RunStatus {
+    Queued,
+    Running,
+    Done,
+    Failed,
+    Cancelled,
+}
+
+impl RunStatus {
+    pub const ALL: [RunStatus; 5] = [
+        RunStatus::Queued,
+        RunStatus::Running,
+        RunStatus::Done,
+        RunStatus::Failed,
+        RunStatus::Cancelled,
+    ];
+
+    pub fn as_str(self) -> &'static str {
+        match self {
+            RunStatus::Queued => "queued",
+            RunStatus::Running => "running",
+            RunStatus::Done => "done",
+            RunStatus::Failed => "failed",
+            RunStatus::Cancelled => "cancelled",
+        }
+    }
+
+    pub fn parse(s: &str) -> Option<RunStatus> {
+        RunStatus::ALL.into_iter().find(|r| r.as_str() == s)
+    }
+
+    /// Done, failed or cancelled: nothing more will happen to it.
+    pub fn is_terminal(self) -> bool {
+        matches!(
+            self,
+            RunStatus::Done | RunStatus::Failed | RunStatus::Cancelled
+        )
+    }
+}
+
+fn status_of(s: &str) -> Result<RunStatus, StoreError> {
+    RunStatus::parse(s).ok_or_else(|| StoreError::Corrupt(format!("run status {s:?}")))
+}
+
+/// A run to enqueue.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NewRun {
+    pub key: String,
+    pub model_hash: String,
+    /// JSON text of the run specification (read by the worker).
+    pub spec: String,
+    pub kinematics: String,
+}
+
+/// A run a worker holds.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ClaimedRun {
+    pub id: i64,
+    pub tenant_id: String,
+    pub model_hash: String,
+    pub spec: String,
+    /// Proves the lease when the result is written.
+    pub lease_token: String,
+    pub attempts: i64,
+}
+
+/// A run as read back.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct RunRow {
+    pub id: i64,
+    pub status: RunStatus,
+    pub kinematics: String,
+    pub model_hash: String,
+    #[serde(skip)]
+    pub spec: String,
+    #[serde(skip)]
+    pub result: Option<String>,
+    pub error: Option<String>,
+    pub attempts: i64,
+    pub created_at: i64,
+    pub started_at: Option<i64>,
+    pub finished_at: Option<i64>,
+}
+
+const RUN_COLUMNS: &str = "id, status, kinematics, model_hash, spec, result, error, attempts, created_at, started_at, finished_at";
+
+fn run_of(r: &sqlx::any::AnyRow) -> Result<RunRow, StoreError> {
+    let status: String = r.try_get("status")?;
+    Ok(RunRow {
+        id: r.try_get("id")?,
+        status: status_of(&status)?,
+        kinematics: r.try_get("kinematics")?,
+        model_hash: r.try_get("model_hash")?,
+        spec: r.try_get("spec")?,
+        result: r.try_get("result")?,
+        error: r.try_get("error")?,
+        attempts: r.try_get("attempts")?,
+        created_at: r.try_get("created_at")?,
+        started_at: r.try_get("started_at")?,
+        finished_at: r.try_get("finished_at")?,
+    })
+}
+
+/// Inserts the run unless the tenant already has one with its key; returns (id, created).
+pub(super) async fn enqueue(
+    conn: &mut AnyConnection,
+    tenant: &str,
+    run: &NewRun,
+) -> Result<(i64, bool), StoreError> {
+    let created = sqlx::query(
+        "INSERT INTO runs (tenant_id, run_key, model_hash, spec, kinematics, status, created_at) \
+         VALUES ($1, $2, $3, $4, $5, 'queued', $6) ON CONFLICT (tenant_id, run_key) DO NOTHING",
+    )
+    .bind(tenant)
+    .bind(&run.key)
+    .bind(&run.model_hash)
+    .bind(&run.spec)
+    .bind(&run.kinematics)
+    .bind(now_ms())
+    .execute(&mut *conn)
+    .await?
+    .rows_affected()
+        == 1;
+    let id: i64 = sqlx::query("SELECT id FROM runs WHERE tenant_id = $1 AND run_key = $2")
+        .bind(tenant)
+        .bind(&run.key)
+        .fetch_one(&mut *conn)
+        .await?
+        .try_get(0)?;
+    Ok((id, created))
+}
+
+impl Store {
+    /// Claims the oldest claimable run (queued, or running with an expired lease and fewer than
+    /// `max_attempts` attempts) for `worker` with a lease of `lease_ms`.
+    pub async fn claim_run(
+        &self,
+        worker: &str,
+        lease_ms: i64,
+        max_attempts: i64,
+    ) -> Result<Option<ClaimedRun>, StoreError> {
+        let lock = match self.backend() {
+            Backend::Postgres => " FOR UPDATE SKIP LOCKED",
+            Backend::Sqlite => "",
+        };
+        let sql = format!(
+            "UPDATE runs SET status = 'running', lease_owner = $1, lease_token = $2, \
+             lease_expires_at = $3, attempts = attempts + 1, started_at = $4 \
+             WHERE id = (SELECT id FROM runs WHERE (status = 'queued' OR \
+             (status = 'running' AND lease_expires_at < $4)) AND attempts < $5 \
+             ORDER BY id LIMIT 1{lock}) \
+             RETURNING id, tenant_id, model_hash, spec, lease_token, attempts"
+        );
+        let now = now_ms();
+        let row = sqlx::query(&sql)
+            .bind(worker)
+            .bind(random_hex(16))
+            .bind(now + lease_ms)
+            .bind(now)
+            .bind(max_attempts)
+            .fetch_optional(self.pool())
+            .await?;
+        let Some(r) = row else { return Ok(None) };
+        Ok(Some(ClaimedRun {
+            id: r.try_get("id")?,
+            tenant_id: r.try_get("tenant_id")?,
+            model_hash: r.try_get("model_hash")?,
+            spec: r.try_get("spec")?,
+            lease_token: r.try_get("lease_token")?,
+            attempts: r.try_get("attempts")?,
+        }))
+    }
+
+    /// Extends the lease of every run `worker` holds; returns how many.
+    pub async fn renew_leases(&self, worker: &str, lease_ms: i64) -> Result<u64, StoreError> {
+        let r = sqlx::query(
+            "UPDATE runs SET lease_expires_at = $1 WHERE lease_owner = $2 AND status = 'running'",
+        )
+        .bind(now_ms() + lease_ms)
+        .bind(worker)
+        .execute(self.pool())
+        .await?;
+        Ok(r.rows_affected())
+    }
+
+    /// Stores the result of a held run; false (nothing written) if the lease was lost.
+    pub async fn complete_run(
+        &self,
+        run: &ClaimedRun,
+        result: &str,
+        histories: &[u8],
+    ) -> Result<bool, StoreError> {
+        let r = sqlx::query(
+            "UPDATE runs SET status = 'done', result = $1, histories = $2, finished_at = $3, \
+             lease_owner = NULL, lease_expires_at = NULL \
+             WHERE id = $4 AND lease_token = $5 AND status = 'running'",
+        )
+        .bind(result)
+        .bind(histories)
+        .bind(now_ms())
+        .bind(run.id)
+        .bind(&run.lease_token)
+        .execute(self.pool())
+        .await?;
+        Ok(r.rows_affected() == 1)
+    }
+
+    /// Marks a held run failed with `reason`; false if the lease was lost.
+    pub async fn fail_run(&self, run: &ClaimedRun, reason: &str) -> Result<bool, StoreError> {
+        let r = sqlx::query(
+            "UPDATE runs SET status = 'failed', error = $1, finished_at = $2, lease_owner = NULL, \
+             lease_expires_at = NULL WHERE id = $3 AND lease_token = $4 AND status = 'running'",
+        )
+        .bind(reason)
+        .bind(now_ms())
+        .bind(run.id)
+        .bind(&run.lease_token)
+        .execute(self.pool())
+        .await?;
+        Ok(r.rows_affected() == 1)
+    }
+
+    /// Fails runs whose lease expired after `max_attempts` claims (a run that kills its
+    /// workers); returns their ids.
+    pub async fn abandon_exhausted(&self, max_attempts: i64) -> Result<Vec<i64>, StoreError> {
+        let now = now_ms();
+        let rows = sqlx::query(
+            "UPDATE runs SET status = 'failed', finished_at = $1, lease_owner = NULL, \
+             error = 'abandoned: its lease expired on every attempt (the workers running it stopped)' \
+             WHERE status = 'running' AND lease_expires_at < $1 AND attempts >= $2 RETURNING id",
+        )
+        .bind(now)
+        .bind(max_attempts)
+        .fetch_all(self.pool())
+        .await?;
+        rows.iter()
+            .map(|r| r.try_get(0).map_err(StoreError::from))
+            .collect()
+    }
+
+    /// Run `id` of `tenant`.
+    pub async fn run(&self, tenant: &str, id: i64) -> Result<Option<RunRow>, StoreError> {
+        let row = sqlx::query(&format!(
+            "SELECT {RUN_COLUMNS} FROM runs WHERE tenant_id = $1 AND id = $2"
+        ))
+        .bind(tenant)
+        .bind(id)
+        .fetch_optional(self.pool())
+        .await?;
+        row.as_ref().map(run_of).transpose()
+    }
+
+    /// The encoded time histories of run `id` of `tenant`.
+    pub async fn run_histories(
+        &self,
+        tenant: &str,
+        id: i64,
+    ) -> Result<Option<Vec<u8>>, StoreError> {
+        let row = sqlx::query("SELECT histories FROM runs WHERE tenant_id = $1 AND id = $2")
+            .bind(tenant)
+            .bind(id)
+            .fetch_optional(self.pool())
+            .await?;
+        Ok(row
+            .map(|r| r.try_get::<Option<Vec<u8>>, _>(0))
+            .transpose()?
+            .flatten())
+    }
+
+    /// Queued and running runs of `tenant` (the quantity the per-tenant bound limits).
+    pub async fn active_runs(&self, tenant: &str) -> Result<i64, StoreError> {
+        Ok(sqlx::query(
+            "SELECT COUNT(*) FROM runs WHERE tenant_id = $1 AND status IN ('queued', 'running')",
+        )
+        .bind(tenant)
+        .fetch_one(self.pool())
+        .await?
+        .try_get(0)?)
+    }
+
+    /// A page of `tenant`'s runs, newest first, optionally of one status, and the total.
+    pub async fn runs(
+        &self,
+        tenant: &str,
+        status: Option<RunStatus>,
+        page: Page,
+    ) -> Result<(Vec<RunRow>, i64), StoreError> {
+        let status = status.map(RunStatus::as_str);
+        let rows = sqlx::query(&format!(
+            "SELECT {RUN_COLUMNS} FROM runs WHERE tenant_id = $1 AND (CAST($2 AS TEXT) IS NULL OR status = $2) \
+             ORDER BY id DESC LIMIT $3 OFFSET $4"
+        ))
+        .bind(tenant)
+        .bind(status)
+        .bind(page.limit)
+        .bind(page.offset)
+        .fetch_all(self.pool())
+        .await?;
+        let total: i64 = sqlx::query(
+            "SELECT COUNT(*) FROM runs WHERE tenant_id = $1 AND (CAST($2 AS TEXT) IS NULL OR status = $2)",
+        )
+        .bind(tenant)
+        .bind(status)
+        .fetch_one(self.pool())
+        .await?
+        .try_get(0)?;
+        Ok((rows.iter().map(run_of).collect::<Result<_, _>>()?, total))
+    }
+
+    /// Number of runs in each status, over all tenants (metrics).
+    pub async fn run_status_counts(&self) -> Result<Vec<(RunStatus, i64)>, StoreError> {
+        let rows = sqlx::query("SELECT status, COUNT(*) FROM runs GROUP BY status ORDER BY status")
+            .fetch_all(self.pool())
+            .await?;
+        rows.iter()
+            .map(|r| {
+                let s: String = r.try_get(0)?;
+                Ok((status_of(&s)?, r.try_get(1)?))
+            })
+            .collect()
+    }
+}
