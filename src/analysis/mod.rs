@@ -12,8 +12,10 @@ pub use aeroelastic::{
     AeroForcing, AeroelasticError, AeroelasticModel, FlightPoint, STANDARD_GRAVITY, state_at_rest,
 };
 pub use flutter::{
-    FlutterError, FlutterOptions, Instability, NonlinearFlutterOptions, NonlinearFlutterPoint,
-    Root, SpeedPoint, StabilityResult, StaticDeflection, flutter_sweep, nonlinear_flutter,
+    BodyRoot, FlutterError, FlutterOptions, FreeFlutterOptions, FreeInstability, FreeSpeedPoint,
+    FreeStabilityResult, Instability, NonlinearFlutterOptions, NonlinearFlutterPoint,
+    RIGID_MOTIONS, RigidMotion, Root, SpeedPoint, StabilityResult, StaticDeflection, flutter_sweep,
+    free_flutter_sweep, nonlinear_flutter,
 };
 pub use gust_response::{
     GustResponse, GustRunError, GustRunOptions, Peak, RunDiagnostics, StationHistory, StationPeaks,

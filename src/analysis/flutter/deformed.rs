@@ -34,6 +34,8 @@ pub(super) struct Equilibrium {
     pub configuration: Configuration,
     /// All lag states (Wagner and Küssner) in equilibrium.
     pub lag: Vec<f64>,
+    /// Control (trim variable) deflections of the equilibrium [rad].
+    pub controls: Vec<f64>,
 }
 
 /// Newton settings of the static aeroelastic solution.
@@ -126,7 +128,8 @@ fn reduce(linear: &LinearStructure, config: &Configuration, nodal: &[Vector6<f64
     out
 }
 
-/// Reduced strip loads and lag rates of a motion with given lag states.
+/// Reduced strip loads and lag rates of a motion with given lag states and controls.
+#[allow(clippy::too_many_arguments)]
 fn loads(
     linear: &LinearStructure,
     aero: &StripAero,
@@ -134,10 +137,10 @@ fn loads(
     v: &[f64],
     a: &[f64],
     lag: &[f64],
+    controls: &[f64],
     speed: f64,
 ) -> Result<(Vec<f64>, Vec<f64>), FlutterError> {
     let (nodes, acc) = node_motions(linear, config, v, a);
-    let controls = vec![0.0; aero.strips().controls().len()];
     let out = aero.evaluate(
         AeroKinematics::Nonlinear,
         &AeroState {
@@ -145,7 +148,7 @@ fn loads(
             accelerations: Some(&acc),
             lag,
             gust: &[],
-            controls: &controls,
+            controls,
         },
     )?;
     let f = reduce(linear, config, &out.nodal);
@@ -158,7 +161,8 @@ fn loads(
     Ok((f, out.lag_rates))
 }
 
-/// Steady strip loads at rest in a configuration (lag states in equilibrium) and those lags.
+/// Steady strip loads at rest in a configuration (lag states in equilibrium, controls at their
+/// reference) and those lags.
 fn steady_loads(
     linear: &LinearStructure,
     aero: &StripAero,
@@ -179,7 +183,7 @@ fn steady_loads(
             controls: &controls,
         },
     )?;
-    let (f, _) = loads(linear, aero, config, &zeros, &zeros, &lag, speed)?;
+    let (f, _) = loads(linear, aero, config, &zeros, &zeros, &lag, &controls, speed)?;
     Ok((f, lag))
 }
 
@@ -194,7 +198,7 @@ fn dense(s: &NonlinearStructure, values: Vec<f64>) -> DMatrix<f64> {
 
 /// The co-rotational tangent of the internal forces minus the structural loads (gravity) at a
 /// configuration (dense).
-fn internal_tangent(
+pub(super) fn internal_tangent(
     s: &NonlinearStructure,
     config: &Configuration,
     loads: &LoadCase,
@@ -239,6 +243,7 @@ pub(super) fn equilibrium(
             return Ok(Equilibrium {
                 configuration: config,
                 lag,
+                controls: vec![0.0; aero.strips().controls().len()],
             });
         }
         if it == options.max_iterations {
@@ -287,6 +292,7 @@ pub(super) fn equilibrium(
             return Ok(Equilibrium {
                 configuration: config,
                 lag,
+                controls: vec![0.0; aero.strips().controls().len()],
             });
         }
     }
@@ -297,7 +303,7 @@ pub(super) fn equilibrium(
 }
 
 /// Spatial mass matrix of the rotated node bodies in the reduced DOFs.
-fn mass_at(linear: &LinearStructure, config: &Configuration) -> DMatrix<f64> {
+pub(super) fn mass_at(linear: &LinearStructure, config: &Configuration) -> DMatrix<f64> {
     let n = linear.dof_count();
     let mut m = DMatrix::zeros(n, n);
     for (i, body) in linear.bodies.iter().enumerate() {
@@ -323,7 +329,9 @@ fn mass_at(linear: &LinearStructure, config: &Configuration) -> DMatrix<f64> {
     m
 }
 
-fn sparse(m: &DMatrix<f64>) -> Result<faer::sparse::SparseColMat<usize, f64>, FlutterError> {
+pub(super) fn sparse(
+    m: &DMatrix<f64>,
+) -> Result<faer::sparse::SparseColMat<usize, f64>, FlutterError> {
     let mut t = Vec::new();
     for j in 0..m.ncols() {
         for i in 0..m.nrows() {
@@ -404,7 +412,7 @@ pub(super) fn aero_at(
         )
     };
     let eval = |c: &Configuration, v: &[f64], a: &[f64], lag: &[f64]| {
-        loads(linear, aero, c, v, a, lag, speed)
+        loads(linear, aero, c, v, a, lag, &eq.controls, speed)
     };
     for j in 0..m {
         let shape: Vec<f64> = phi.column(j).iter().copied().collect();
@@ -528,6 +536,7 @@ mod tests {
         let eq = Equilibrium {
             configuration: Configuration::reference(lin),
             lag: vec![0.0; aero.lag_state_count()],
+            controls: vec![0.0; aero.strips().controls().len()],
         };
         let fd = aero_at(lin, &aero, &eq, &basis.phi, 25.0).expect("differences");
         let exact = AeroModal::from_blocks(aero.linear().blocks(), &basis.psi);

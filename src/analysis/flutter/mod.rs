@@ -24,16 +24,24 @@
 //!   is Im λ there. **Divergence** is the lowest speed where det(K̃ + L Z_z⁻¹ Z_q) — the static
 //!   aeroelastic stiffness, lag states in equilibrium — changes sign, i.e. a real root crosses
 //!   zero. Aerodynamic lag roots are real and stable and cannot be mistaken for either.
+//! - The trimmed free aircraft (elastic and rigid-body freedoms, body-freedom flutter, short
+//!   period) is analysed by `free_aircraft.rs` with the same system, roots and onset search.
 //! - Structural modes are tracked across the sweep (eigenvector correlation of the modal part,
 //!   then eigenvalue proximity) for V–g / V–ω plots.
 
 mod deformed;
+mod free_aircraft;
+mod free_basis;
 mod nonlinear;
 mod system;
 
 use nalgebra::{DMatrix, Vector3};
 use serde::Serialize;
 
+pub use free_aircraft::{
+    BodyRoot, FreeFlutterOptions, FreeInstability, FreeSpeedPoint, FreeStabilityResult,
+    RIGID_MOTIONS, RigidMotion, free_flutter_sweep,
+};
 pub use nonlinear::{
     NonlinearFlutterOptions, NonlinearFlutterPoint, StaticDeflection, nonlinear_flutter,
 };
@@ -138,9 +146,18 @@ pub enum FlutterError {
     #[error(transparent)]
     Strips(#[from] StripError),
     #[error(
-        "stability is analysed for clamped models only (a free aircraft needs its trim state and rigid-body handling)"
+        "this stability analysis is for clamped models (use the free-aircraft analysis, `free_flutter_sweep`, for a free model)"
     )]
     NotClamped,
+    #[error(
+        "the free-aircraft analysis needs a free model with six rigid-body modes (found {rigid_body_modes})"
+    )]
+    NotFree { rigid_body_modes: usize },
+    #[error("trim failed at {speed} m/s: {source}")]
+    Trim {
+        speed: f64,
+        source: crate::analysis::trim::TrimError,
+    },
     #[error("the aeroelastic mass or lag matrix is singular at {speed} m/s")]
     SingularMass { speed: f64 },
     #[error("eigen-solution failed at {speed} m/s: {reason}")]
@@ -260,18 +277,10 @@ impl Basis {
         let n = linear.dof_count();
         let m = nm.omega.len();
         let phi = DMatrix::from_fn(n, m, |i, j| nm.shapes[(i, j)]);
-        let nodes = linear.positions.len();
-        let mut psi = DMatrix::zeros(6 * nodes, m);
-        for node in 0..nodes {
-            if let Some((first, b)) = linear.dofs.node_map(node) {
-                let shape = b * phi.rows(first, 6);
-                psi.rows_mut(6 * node, 6).copy_from(&shape);
-            }
-        }
         Ok(Basis {
             omega: nm.omega,
+            psi: system::node_shapes(linear, &phi),
             phi,
-            psi,
         })
     }
 

@@ -14,6 +14,7 @@ use crate::aero::StripBlock;
 use crate::aero::linear::{
     COL_ACCELERATION, COL_DISPLACEMENT, COL_LAG, COL_VELOCITY, COLS, ROW_LAG, ROW_LOADS, ROWS,
 };
+use crate::structure::LinearStructure;
 
 /// Wagner lag states per strip (the first two of [`crate::aero::LAG_STATES_PER_STRIP`]).
 pub(super) const WAGNER_STATES: usize = 2;
@@ -222,41 +223,8 @@ impl ModalSystem {
     /// Eigenvalues and modal eigenvector parts of the state matrix, with stability measures.
     pub fn analyse(&self, speed: f64) -> Result<Analysis, FlutterError> {
         let a = self.state_matrix(speed)?;
-        let n = a.nrows();
-        let m = self.mode_count();
-        let fa = Mat::<f64>::from_fn(n, n, |i, j| a[(i, j)]);
-        let evd = fa.eigen().map_err(|e| FlutterError::Eigen {
-            speed,
-            reason: format!("{e:?}"),
-        })?;
-        let s = evd.S().column_vector();
-        let u = evd.U();
-        let mut roots = Vec::with_capacity(n / 2 + 1);
-        for k in 0..n {
-            let (re, im) = (s[k].re, s[k].im);
-            if !(re.is_finite() && im.is_finite()) {
-                return Err(FlutterError::NotFinite {
-                    what: "eigenvalue",
-                    speed,
-                });
-            }
-            let modulus = re.hypot(im);
-            let real = im.abs() <= OSCILLATORY * modulus;
-            if im < 0.0 && !real {
-                continue;
-            }
-            let mut shape: Vec<(f64, f64)> = (0..m).map(|i| (u[(i, k)].re, u[(i, k)].im)).collect();
-            let norm = shape.iter().map(|(r, i)| r * r + i * i).sum::<f64>().sqrt();
-            if norm > 0.0 {
-                shape.iter_mut().for_each(|c| *c = (c.0 / norm, c.1 / norm));
-            }
-            roots.push(SystemRoot {
-                re,
-                im: if real { 0.0 } else { im },
-                shape,
-            });
-        }
-        roots.sort_by(|a, b| a.im.total_cmp(&b.im).then(a.re.total_cmp(&b.re)));
+        let rows: Vec<usize> = (0..self.mode_count()).collect();
+        let roots = eigen_roots(&a, &rows, speed)?;
         let mut critical = None;
         let mut flutter_margin = f64::NEG_INFINITY;
         for (i, r) in roots.iter().enumerate() {
@@ -275,4 +243,65 @@ impl ModalSystem {
             statically_stable: self.static_stiffness_positive(speed)?,
         })
     }
+}
+
+/// Roots of ẋ = A x with Im ≥ 0 (one of each conjugate pair, every real root), sorted by
+/// (Im, Re); each root's shape is the unit-normalised part of its right eigenvector on the
+/// state indices `shape_rows`.
+pub(super) fn eigen_roots(
+    a: &DMatrix<f64>,
+    shape_rows: &[usize],
+    speed: f64,
+) -> Result<Vec<SystemRoot>, FlutterError> {
+    let n = a.nrows();
+    let fa = Mat::<f64>::from_fn(n, n, |i, j| a[(i, j)]);
+    let evd = fa.eigen().map_err(|e| FlutterError::Eigen {
+        speed,
+        reason: format!("{e:?}"),
+    })?;
+    let s = evd.S().column_vector();
+    let u = evd.U();
+    let mut roots = Vec::with_capacity(n / 2 + 1);
+    for k in 0..n {
+        let (re, im) = (s[k].re, s[k].im);
+        if !(re.is_finite() && im.is_finite()) {
+            return Err(FlutterError::NotFinite {
+                what: "eigenvalue",
+                speed,
+            });
+        }
+        let modulus = re.hypot(im);
+        let real = im.abs() <= OSCILLATORY * modulus;
+        if im < 0.0 && !real {
+            continue;
+        }
+        let mut shape: Vec<(f64, f64)> = shape_rows
+            .iter()
+            .map(|&i| (u[(i, k)].re, u[(i, k)].im))
+            .collect();
+        let norm = shape.iter().map(|(r, i)| r * r + i * i).sum::<f64>().sqrt();
+        if norm > 0.0 {
+            shape.iter_mut().for_each(|c| *c = (c.0 / norm, c.1 / norm));
+        }
+        roots.push(SystemRoot {
+            re,
+            im: if real { 0.0 } else { im },
+            shape,
+        });
+    }
+    roots.sort_by(|a, b| a.im.total_cmp(&b.im).then(a.re.total_cmp(&b.re)));
+    Ok(roots)
+}
+
+/// Node-level shapes Ψ = B·Φ (6 rows per model node, zero on fixed nodes) of reduced shapes Φ.
+pub(super) fn node_shapes(linear: &LinearStructure, phi: &DMatrix<f64>) -> DMatrix<f64> {
+    let nodes = linear.positions.len();
+    let mut psi = DMatrix::zeros(6 * nodes, phi.ncols());
+    for node in 0..nodes {
+        if let Some((first, b)) = linear.dofs.node_map(node) {
+            let shape = b * phi.rows(first, 6);
+            psi.rows_mut(6 * node, 6).copy_from(&shape);
+        }
+    }
+    psi
 }
