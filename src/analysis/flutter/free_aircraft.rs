@@ -29,7 +29,8 @@
 //!   angle, neutral in constant-speed flight without lift tilt) are excluded from every verdict;
 //!   **flutter** is the first oscillatory elastic-dominated root (rigid share ≤ ½) with
 //!   Re/|λ| above the damping tolerance, refined by bisection (the clamped sweep's code);
-//!   **body-freedom flutter** the same for rigid-dominated roots; **divergence** (or static
+//!   **rigid-body flutter** the same for rigid-dominated roots (body-freedom flutter when
+//!   longitudinal, roll-coupled antisymmetric flutter or Dutch roll when lateral); **divergence** (or static
 //!   instability when rigid-dominated) a non-neutral real root with Re > 0. The short period and
 //!   the Dutch roll are the oscillatory roots with the largest longitudinal (heave + pitch) and
 //!   lateral (sideslip + roll + yaw) energy share, when that share exceeds ½.
@@ -166,9 +167,10 @@ pub struct FreeStabilityResult {
     pub points: Vec<FreeSpeedPoint>,
     /// First elastic-dominated oscillatory root unstable.
     pub flutter: Option<FreeInstability>,
-    /// First rigid-dominated oscillatory root unstable (short period or Dutch roll driven by a
-    /// structural mode).
-    pub body_freedom_flutter: Option<FreeInstability>,
+    /// First rigid-dominated oscillatory root unstable: body-freedom flutter when longitudinal
+    /// (short period coupled with symmetric wing bending), roll-coupled antisymmetric flutter or
+    /// Dutch roll when lateral (see `longitudinal_fraction`).
+    pub rigid_body_flutter: Option<FreeInstability>,
     /// First elastic-dominated real root with Re > 0 (divergence).
     pub divergence: Option<FreeInstability>,
     /// First non-neutral rigid-dominated real root with Re > 0 (spiral, heading or pitch
@@ -523,7 +525,7 @@ pub fn free_flutter_sweep(
         .map(|i| describe(i.speed, 0.0, i.below_sweep, &real_root(false)))
         .transpose()?;
     let tolerance = o.damping_tolerance;
-    let body_freedom_flutter = onset(&aircraft, o, &|a| a.body_margin > tolerance)?
+    let rigid_body_flutter = onset(&aircraft, o, &|a| a.body_margin > tolerance)?
         .map(|(speed, below)| {
             let a = aircraft.analyse(speed)?;
             let frequency = a.body_root.map_or(0.0, |c| a.analysis.roots[c].im);
@@ -544,7 +546,7 @@ pub fn free_flutter_sweep(
         sweep: result,
         points,
         flutter,
-        body_freedom_flutter,
+        rigid_body_flutter,
         divergence,
         static_instability,
         assumptions: vec![
@@ -554,4 +556,41 @@ pub fn free_flutter_sweep(
             "neutral roots (|λ| < 1e-6 V/c̄: flight-path angle, heading, bank) are excluded from every verdict",
         ],
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The translation displacements load nothing: their columns of the GBJ's state matrix
+    /// vanish, so dropping them removes exactly one zero root each.
+    #[test]
+    fn translation_columns_vanish() {
+        let model = crate::reference::gbj(1).validate().expect("GBJ");
+        let flight = FlightPoint {
+            density: 1.225,
+            airspeed: 140.0,
+            load_factor: 1.0,
+            gravity: STANDARD_GRAVITY,
+        };
+        let system = AeroelasticModel::new(&model, flight, 0.02, true).expect("model");
+        let basis = jig_basis(&system.structure.linear, 12, 0.02).expect("basis");
+        let modal = ModalSystem {
+            structure: basis.structural.clone(),
+            aero: AeroModal::from_blocks(system.aero.linear().blocks(), &basis.psi),
+        };
+        let a = modal.state_matrix(140.0).expect("state matrix");
+        let scale = a.amax();
+        for (c, motion) in RIGID_MOTIONS.iter().enumerate() {
+            let column = a.column(basis.elastic() + c).amax() / scale;
+            if motion.translation() {
+                assert!(column < 1e-12, "{motion:?}: {column:e}");
+            } else {
+                assert!(
+                    column > 1e-9,
+                    "{motion:?} must load the aircraft: {column:e}"
+                );
+            }
+        }
+    }
 }
