@@ -199,3 +199,58 @@ fn flutter_command_reports_the_hale_flutter_speed() {
             .is_some_and(|d| ((d - 37.29) / 37.29).abs() < 0.03)
     );
 }
+
+/// `flexloads flutter --support free` trims the shipped GBJ at every speed and reports its roots:
+/// stable about the nonlinear 1-g trim at the design speed (140 m/s), with a short period; a
+/// clamped model is refused with a message.
+#[test]
+fn flutter_command_analyses_the_free_aircraft() {
+    let out = flexloads(&[
+        "flutter",
+        "examples/gbj.json",
+        "--support",
+        "free",
+        "--nonlinear",
+        "--vlm",
+        "--density",
+        "1.225",
+        "--from",
+        "130",
+        "--to",
+        "150",
+        "--points",
+        "3",
+        "--modes",
+        "12",
+        "--damping",
+        "0.02",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    assert_eq!(v["support"], "free");
+    assert!(v["flutter"].is_null());
+    let point = &v["sweep"]["points"][1];
+    assert_eq!(point["speed"].as_f64(), Some(140.0));
+    assert_eq!(point["stable"], true);
+    assert!(
+        point["short_period"]["natural_frequency"]
+            .as_f64()
+            .is_some_and(|w| (1.0..5.0).contains(&w))
+    );
+    let clamped = flexloads(&[
+        "flutter",
+        "examples/hale.json",
+        "--support",
+        "free",
+        "--density",
+        "0.0889",
+        "--to",
+        "40",
+    ]);
+    assert_eq!(clamped.status.code(), Some(3));
+    assert!(String::from_utf8_lossy(&clamped.stderr).contains("free model"));
+}
