@@ -81,7 +81,6 @@ fn all_finite(r: &FreeStabilityResult) -> bool {
         [
             "flutter",
             "divergence",
-            "body_freedom_flutter",
             "rigid_body_flutter",
             "static_instability",
             "short_period",
