@@ -1,1 +1,801 @@
 openapi: 3.1.0
+info:
+  title: flexloads
+  version: 0.1.0
+  summary: "Gust-loads sensitivity of flexible aircraft, linear against geometrically nonlinear."
+  description: |
+    Upload a stick model, submit single analyses or sensitivity studies, poll them (or follow
+    their server-sent events) and read peaks, time histories, sensitivities and verdicts.
+
+    Long work answers `202 Accepted` with the resource to poll (`Location` header). Every error
+    has the shape `Error`: a machine-readable `code`, a message, and for validation errors the
+    JSON path of the offending value (`$.components[1].elements[4].section.ei1`) and the list
+    of issues. Caller mistakes are 4xx; 5xx means the service itself failed.
+
+    Authentication: `Authorization: Bearer <API key>` (keys from `flexloads keys create`). A
+    server bound to loopback without `--require-keys` accepts requests without a key as the
+    tenant `local`. Every model, analysis, run and study belongs to the key's tenant; another
+    tenant's ids answer 404.
+
+    Units are SI inside; models may declare another consistent unit system and are stored
+    converted to SI (the canonical document).
+servers:
+  - url: http://127.0.0.1:8080
+security:
+  - apiKey: []
+  - {}
+tags:
+  - name: models
+  - name: analyses
+  - name: studies
+  - name: queries
+  - name: operations
+paths:
+  /health:
+    get:
+      tags: [operations]
+      summary: "Liveness and database reachability."
+      security: [{}]
+      responses:
+        "200":
+          description: "The service and its database answer."
+          content:
+            application/json:
+              schema: { $ref: "#/components/schemas/Health" }
+        "503": { $ref: "#/components/responses/Error" }
+  /metrics:
+    get:
+      tags: [operations]
+      summary: "Prometheus text exposition (requests, queue by status, worker counters)."
+      security: [{}]
+      responses:
+        "200":
+          description: "Metrics."
+          content:
+            text/plain:
+              schema: { type: string }
+  /v1/openapi.yaml:
+    get:
+      tags: [operations]
+      summary: "This document."
+      security: [{}]
+      responses:
+        "200":
+          description: "The OpenAPI contract."
+          content:
+            application/yaml:
+              schema: { type: string }
+  /v1/models:
+    post:
+      tags: [models]
+      summary: "Upload a stick model (validated, converted to SI, stored once per content hash)."
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: { $ref: "#/components/schemas/StickModelDocument" }
+      responses:
+        "201":
+          description: "Stored. `Location` names the model."
+          content:
+            application/json:
+              schema: { $ref: "#/components/schemas/Model" }
+        "200":
+          description: "The tenant already had this model (same canonical content); it is returned."
+          content:
+            application/json:
+              schema: { $ref: "#/components/schemas/Model" }
+        "400": { $ref: "#/components/responses/Error" }
+        "401": { $ref: "#/components/responses/Error" }
+        "413": { $ref: "#/components/responses/Error" }
+        "415": { $ref: "#/components/responses/Error" }
+        "422": { $ref: "#/components/responses/Error" }
+    get:
+      tags: [models]
+      summary: "The tenant's models, newest first."
+      parameters:
+        - $ref: "#/components/parameters/limit"
+        - $ref: "#/components/parameters/offset"
+      responses:
+        "200":
+          description: "A page of models."
+          content:
+            application/json:
+              schema: { $ref: "#/components/schemas/ModelList" }
+        "400": { $ref: "#/components/responses/Error" }
+        "401": { $ref: "#/components/responses/Error" }
+  /v1/models/validate:
+    post:
+      tags: [models]
+      summary: "Validate a stick model without storing it."
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: { $ref: "#/components/schemas/StickModelDocument" }
+      responses:
+        "200":
+          description: "The model is valid; its summary."
+          content:
+            application/json:
+              schema: { $ref: "#/components/schemas/Validation" }
+        "400": { $ref: "#/components/responses/Error" }
+        "401": { $ref: "#/components/responses/Error" }
+        "413": { $ref: "#/components/responses/Error" }
+        "415": { $ref: "#/components/responses/Error" }
+        "422": { $ref: "#/components/responses/Error" }
+  /v1/models/{id}:
+    get:
+      tags: [models]
+      summary: "A model with its summary (mass, CG, planform, aerodynamics, first modes)."
+      parameters: [{ $ref: "#/components/parameters/id" }]
+      responses:
+        "200":
+          description: "The model."
+          content:
+            application/json:
+              schema: { $ref: "#/components/schemas/Model" }
+        "401": { $ref: "#/components/responses/Error" }
+        "404": { $ref: "#/components/responses/Error" }
+  /v1/models/{id}/document:
+    get:
+      tags: [models]
+      summary: "The canonical (SI) stick-model document."
+      parameters: [{ $ref: "#/components/parameters/id" }]
+      responses:
+        "200":
+          description: "The document."
+          content:
+            application/json:
+              schema: { $ref: "#/components/schemas/StickModelDocument" }
+        "401": { $ref: "#/components/responses/Error" }
+        "404": { $ref: "#/components/responses/Error" }
+  /v1/analyses:
+    post:
+      tags: [analyses]
+      summary: "Submit one analysis (trim and 1-cos gust response; linear, nonlinear or both)."
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: { $ref: "#/components/schemas/AnalysisRequest" }
+      responses:
+        "202":
+          description: "Queued (one run per kinematics, shared with identical earlier runs)."
+          content:
+            application/json:
+              schema: { $ref: "#/components/schemas/Analysis" }
+        "400": { $ref: "#/components/responses/Error" }
+        "401": { $ref: "#/components/responses/Error" }
+        "404": { $ref: "#/components/responses/Error" }
+        "413": { $ref: "#/components/responses/Error" }
+        "415": { $ref: "#/components/responses/Error" }
+        "422": { $ref: "#/components/responses/Error" }
+        "429": { $ref: "#/components/responses/Error" }
+    get:
+      tags: [analyses]
+      summary: "The tenant's analyses, newest first (without run results)."
+      parameters:
+        - { name: model_id, in: query, schema: { type: string } }
+        - $ref: "#/components/parameters/limit"
+        - $ref: "#/components/parameters/offset"
+      responses:
+        "200":
+          description: "A page of analyses."
+          content:
+            application/json:
+              schema: { $ref: "#/components/schemas/AnalysisList" }
+        "400": { $ref: "#/components/responses/Error" }
+        "401": { $ref: "#/components/responses/Error" }
+  /v1/analyses/{id}:
+    get:
+      tags: [analyses]
+      summary: "Status and, when done, per-run peaks and the nonlinear increment Δ = M_NL − M_L."
+      parameters: [{ $ref: "#/components/parameters/id" }]
+      responses:
+        "200":
+          description: "The analysis."
+          content:
+            application/json:
+              schema: { $ref: "#/components/schemas/Analysis" }
+        "401": { $ref: "#/components/responses/Error" }
+        "404": { $ref: "#/components/responses/Error" }
+  /v1/analyses/{id}/histories:
+    get:
+      tags: [analyses]
+      summary: "Time histories of one monitoring station (shear, bending, torsion)."
+      parameters:
+        - $ref: "#/components/parameters/id"
+        - $ref: "#/components/parameters/station"
+        - { name: kinematics, in: query, schema: { type: string, enum: [linear, nonlinear] } }
+      responses:
+        "200":
+          description: "One history per run."
+          content:
+            application/json:
+              schema: { $ref: "#/components/schemas/AnalysisHistories" }
+        "400": { $ref: "#/components/responses/Error" }
+        "401": { $ref: "#/components/responses/Error" }
+        "404": { $ref: "#/components/responses/Error" }
+        "409": { $ref: "#/components/responses/Error" }
+  /v1/studies:
+    post:
+      tags: [studies]
+      summary: "Submit a sensitivity study (`flexloads/study/1`; `model` is a stored model id or an inline model)."
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: { $ref: "#/components/schemas/StudyDefinition" }
+      responses:
+        "202":
+          description: "Planned and queued. `Location` names the study."
+          content:
+            application/json:
+              schema: { $ref: "#/components/schemas/Study" }
+        "400": { $ref: "#/components/responses/Error" }
+        "401": { $ref: "#/components/responses/Error" }
+        "404": { $ref: "#/components/responses/Error" }
+        "413": { $ref: "#/components/responses/Error" }
+        "415": { $ref: "#/components/responses/Error" }
+        "422": { $ref: "#/components/responses/Error" }
+        "429": { $ref: "#/components/responses/Error" }
+    get:
+      tags: [studies, queries]
+      summary: "The tenant's studies, filtered and paged, newest first."
+      parameters:
+        - { name: status, in: query, schema: { $ref: "#/components/schemas/StudyStatus" } }
+        - { name: model_id, in: query, schema: { type: string } }
+        - { name: parameter, in: query, description: "A parameter the study varies (e.g. wing_stiffness).", schema: { type: string } }
+        - { name: since, in: query, description: "Created at or after (Unix ms).", schema: { type: integer } }
+        - { name: until, in: query, description: "Created before (Unix ms).", schema: { type: integer } }
+        - $ref: "#/components/parameters/limit"
+        - $ref: "#/components/parameters/offset"
+      responses:
+        "200":
+          description: "A page of studies."
+          content:
+            application/json:
+              schema: { $ref: "#/components/schemas/StudyList" }
+        "400": { $ref: "#/components/responses/Error" }
+        "401": { $ref: "#/components/responses/Error" }
+  /v1/studies/{id}:
+    get:
+      tags: [studies]
+      summary: "Status and progress."
+      parameters: [{ $ref: "#/components/parameters/id" }]
+      responses:
+        "200":
+          description: "The study."
+          content:
+            application/json:
+              schema: { $ref: "#/components/schemas/Study" }
+        "401": { $ref: "#/components/responses/Error" }
+        "404": { $ref: "#/components/responses/Error" }
+  /v1/studies/{id}/events:
+    get:
+      tags: [studies]
+      summary: "Server-sent events of progress (`event: progress`, a `Study` as data, every 0.5 s) until `event: end`."
+      parameters: [{ $ref: "#/components/parameters/id" }]
+      responses:
+        "200":
+          description: "An event stream."
+          content:
+            text/event-stream:
+              schema: { type: string }
+        "401": { $ref: "#/components/responses/Error" }
+        "404": { $ref: "#/components/responses/Error" }
+  /v1/studies/{id}/runs:
+    get:
+      tags: [studies]
+      summary: "The study's runs by analysis index of its plan."
+      parameters: [{ $ref: "#/components/parameters/id" }]
+      responses:
+        "200":
+          description: "The runs."
+          content:
+            application/json:
+              schema: { $ref: "#/components/schemas/StudyRuns" }
+        "401": { $ref: "#/components/responses/Error" }
+        "404": { $ref: "#/components/responses/Error" }
+  /v1/studies/{id}/results:
+    get:
+      tags: [studies]
+      summary: "Full results of a completed study (design-point peaks, per-parameter series, ζ, checks, ranking)."
+      parameters: [{ $ref: "#/components/parameters/id" }]
+      responses:
+        "200":
+          description: "The results."
+          content:
+            application/json:
+              schema: { $ref: "#/components/schemas/StudyResults" }
+        "401": { $ref: "#/components/responses/Error" }
+        "404": { $ref: "#/components/responses/Error" }
+        "409": { $ref: "#/components/responses/Error" }
+  /v1/studies/{id}/sensitivities:
+    get:
+      tags: [studies]
+      summary: "Per parameter ζ of the nonlinear increment, prediction error, adequate range and verdict; the ranking."
+      parameters: [{ $ref: "#/components/parameters/id" }]
+      responses:
+        "200":
+          description: "Sensitivities and verdicts."
+          content:
+            application/json:
+              schema: { $ref: "#/components/schemas/Sensitivities" }
+        "401": { $ref: "#/components/responses/Error" }
+        "404": { $ref: "#/components/responses/Error" }
+        "409": { $ref: "#/components/responses/Error" }
+  /v1/studies/{id}/cancel:
+    post:
+      tags: [studies]
+      summary: "Cancel a running study (its queued runs that nothing else needs are cancelled)."
+      parameters: [{ $ref: "#/components/parameters/id" }]
+      responses:
+        "200":
+          description: "The study after the request (already finished studies are unchanged)."
+          content:
+            application/json:
+              schema: { $ref: "#/components/schemas/Study" }
+        "401": { $ref: "#/components/responses/Error" }
+        "404": { $ref: "#/components/responses/Error" }
+  /v1/runs:
+    get:
+      tags: [queries]
+      summary: "The tenant's runs (the queue), newest first."
+      parameters:
+        - { name: status, in: query, schema: { $ref: "#/components/schemas/RunStatus" } }
+        - $ref: "#/components/parameters/limit"
+        - $ref: "#/components/parameters/offset"
+      responses:
+        "200":
+          description: "A page of runs."
+          content:
+            application/json:
+              schema: { $ref: "#/components/schemas/RunList" }
+        "400": { $ref: "#/components/responses/Error" }
+        "401": { $ref: "#/components/responses/Error" }
+  /v1/runs/{id}:
+    get:
+      tags: [queries]
+      summary: "One run with its specification and result."
+      parameters: [{ $ref: "#/components/parameters/id" }]
+      responses:
+        "200":
+          description: "The run."
+          content:
+            application/json:
+              schema: { $ref: "#/components/schemas/RunDetail" }
+        "401": { $ref: "#/components/responses/Error" }
+        "404": { $ref: "#/components/responses/Error" }
+  /v1/runs/{id}/histories:
+    get:
+      tags: [queries]
+      summary: "Time histories of one station of one run."
+      parameters:
+        - $ref: "#/components/parameters/id"
+        - $ref: "#/components/parameters/station"
+      responses:
+        "200":
+          description: "The histories."
+          content:
+            application/json:
+              schema: { $ref: "#/components/schemas/StationHistory" }
+        "400": { $ref: "#/components/responses/Error" }
+        "401": { $ref: "#/components/responses/Error" }
+        "404": { $ref: "#/components/responses/Error" }
+        "409": { $ref: "#/components/responses/Error" }
+  /v1/aggregates/ranking:
+    get:
+      tags: [queries]
+      summary: "Parameters ranked by their largest prediction error over the tenant's completed studies."
+      responses:
+        "200":
+          description: "The ranking."
+          content:
+            application/json:
+              schema: { $ref: "#/components/schemas/Ranking" }
+        "401": { $ref: "#/components/responses/Error" }
+components:
+  securitySchemes:
+    apiKey:
+      type: http
+      scheme: bearer
+      description: "An API key `flx_<id>_<secret>` from `flexloads keys create`."
+  parameters:
+    id: { name: id, in: path, required: true, schema: { type: string } }
+    station: { name: station, in: query, required: true, description: "Monitoring station name (e.g. wing_root_right).", schema: { type: string } }
+    limit: { name: limit, in: query, schema: { type: integer, minimum: 1, maximum: 500, default: 50 } }
+    offset: { name: offset, in: query, schema: { type: integer, minimum: 0, default: 0 } }
+  responses:
+    Error:
+      description: "An error (see `Error.code`)."
+      content:
+        application/json:
+          schema: { $ref: "#/components/schemas/Error" }
+  schemas:
+    Error:
+      type: object
+      required: [error]
+      additionalProperties: false
+      properties:
+        error:
+          type: object
+          required: [code, message]
+          additionalProperties: false
+          properties:
+            code:
+              type: string
+              description: >-
+                malformed_json, invalid_document, unsupported_media_type, body_too_large,
+                unreadable_body, invalid_model, invalid_value, too_large, invalid_query,
+                unauthorized, not_found, no_route, method_not_allowed, unknown_station,
+                not_ready, no_results, quota_exceeded, store_unavailable, internal.
+            message: { type: string }
+            path: { type: string, description: JSON path of the offending value. }
+            issues:
+              type: array
+              items: { $ref: "#/components/schemas/Issue" }
+    Issue:
+      type: object
+      required: [path, code, expected, found]
+      additionalProperties: false
+      properties:
+        path: { type: string }
+        code: { type: string }
+        expected: { type: string }
+        found: { type: string }
+    StickModelDocument:
+      type: object
+      description: "A `flexloads/stick-model/1` document; its JSON Schema is `api/stick-model.schema.json`."
+      required: [schema, name, components]
+      properties:
+        schema: { const: flexloads/stick-model/1 }
+        name: { type: string }
+        components: { type: array }
+    AnalysisRequest:
+      type: object
+      description: "A `flexloads/analysis/1` request; `model` is a stored model id or an inline model."
+      required: [schema, model, flight, gust]
+      properties:
+        schema: { const: flexloads/analysis/1 }
+        model:
+          oneOf:
+            - { type: string }
+            - { $ref: "#/components/schemas/StickModelDocument" }
+        flight: { $ref: "#/components/schemas/Flight" }
+        gust: { $ref: "#/components/schemas/Gust" }
+        kinematics: { type: string, enum: [linear, nonlinear, both], default: both }
+        options: { $ref: "#/components/schemas/Options" }
+    StudyDefinition:
+      type: object
+      description: "A `flexloads/study/1` definition; `model` is a stored model id or an inline model."
+      required: [schema, model, parameters, flight]
+      properties:
+        schema: { const: flexloads/study/1 }
+        model:
+          oneOf:
+            - { type: string }
+            - { $ref: "#/components/schemas/StickModelDocument" }
+        parameters:
+          type: array
+          items:
+            type: object
+            required: [parameter, baseline, lower, upper, step, scheme]
+            properties:
+              parameter:
+                type: string
+                enum: [wing_stiffness, wing_position, tail_position, engine_position_x, engine_position_y, engine_mass]
+              label: { type: string }
+              baseline: { type: number }
+              lower: { type: number }
+              upper: { type: number }
+              step: { type: number }
+              scheme: { type: string, enum: [backward, forward, central] }
+        flight: { $ref: "#/components/schemas/Flight" }
+        gusts: { type: array, items: { $ref: "#/components/schemas/Gust" } }
+        cs25_sweep: { type: object }
+        allowable_error: { type: number, default: 0.008 }
+        options: { $ref: "#/components/schemas/Options" }
+    Flight:
+      type: object
+      required: [density, airspeed]
+      properties:
+        density: { type: number, description: "[kg/m³]" }
+        airspeed: { type: number, description: "True airspeed [m/s]" }
+        load_factor: { type: number, default: 1 }
+    Gust:
+      type: object
+      required: [u_ds, gradient]
+      properties:
+        u_ds: { type: number, description: "Design gust velocity [m/s TAS]" }
+        gradient: { type: number, description: "Gust gradient H [m]" }
+        direction: { type: string, enum: [vertical, lateral] }
+        sign: { type: string, enum: [up, down] }
+        front_x: { type: number }
+    Options:
+      type: object
+      properties:
+        step: { type: number }
+        duration: { type: number }
+        spectral_radius: { type: number }
+        damping_ratio: { type: number }
+        vlm_correction: { type: boolean }
+    Health:
+      type: object
+      required: [status, database]
+      properties:
+        status: { const: ok }
+        database: { type: string, enum: [sqlite, postgres] }
+        workers: { type: [string, "null"] }
+    Model:
+      type: object
+      required: [id, name, content_hash, created_at]
+      additionalProperties: false
+      properties:
+        id: { type: string }
+        name: { type: string }
+        content_hash: { type: string, description: SHA-256 of the canonical SI document. }
+        created_at: { type: integer, description: Unix ms. }
+        summary: { $ref: "#/components/schemas/ModelSummary" }
+    ModelSummary:
+      type: object
+      description: "Mass, CG, inertia, wing planform, aerodynamic summary, counts and first modes."
+      required: [counts]
+      properties:
+        counts: { type: object }
+        aerodynamics: { type: object }
+    ModelList:
+      allOf: [{ $ref: "#/components/schemas/PageInfo" }]
+      type: object
+      required: [items]
+      properties:
+        items: { type: array, items: { $ref: "#/components/schemas/Model" } }
+    PageInfo:
+      type: object
+      required: [total, limit, offset]
+      properties:
+        total: { type: integer }
+        limit: { type: integer }
+        offset: { type: integer }
+    Validation:
+      type: object
+      required: [valid, name, warnings, summary]
+      additionalProperties: false
+      properties:
+        valid: { const: true }
+        name: { type: string }
+        warnings: { type: array, items: { $ref: "#/components/schemas/Issue" } }
+        summary: { $ref: "#/components/schemas/ModelSummary" }
+    RunStatus:
+      type: string
+      enum: [queued, running, done, failed, cancelled]
+    Run:
+      type: object
+      required: [run_id, kinematics, status, attempts, created_at, started_at, finished_at]
+      properties:
+        run_id: { type: integer }
+        kinematics: { type: string, enum: [linear, nonlinear] }
+        status: { $ref: "#/components/schemas/RunStatus" }
+        attempts: { type: integer, description: Claims by workers (more than one after a worker died). }
+        created_at: { type: integer }
+        started_at: { type: [integer, "null"] }
+        finished_at: { type: [integer, "null"] }
+        error: { type: string, description: The stated reason of a failed run. }
+        result: { $ref: "#/components/schemas/RunResult" }
+    RunResult:
+      type: object
+      required: [kinematics, trim, stations, diagnostics]
+      properties:
+        kinematics: { type: string, enum: [linear, nonlinear] }
+        trim: { type: object, description: Trim report (α, trim variable, lift, pitching moment, residuals). }
+        stations:
+          type: array
+          items:
+            type: object
+            required: [station, one_g, max, max_time, min, min_time]
+            properties:
+              station: { type: string }
+              one_g: { type: number, description: "1-g out-of-plane bending moment [N·m]" }
+              max: { type: number }
+              max_time: { type: number }
+              min: { type: number }
+              min_time: { type: number }
+        diagnostics:
+          type: object
+          required: [steps, newton_iterations, worst_residual, wall_time_s]
+          properties:
+            steps: { type: integer }
+            newton_iterations: { type: integer }
+            worst_residual: { type: number }
+            wall_time_s: { type: number }
+    RunDetail:
+      allOf: [{ $ref: "#/components/schemas/Run" }]
+      type: object
+      required: [spec, model_hash]
+      properties:
+        spec: { type: object }
+        model_hash: { type: string }
+    RunList:
+      allOf: [{ $ref: "#/components/schemas/PageInfo" }]
+      type: object
+      required: [items]
+      properties:
+        items: { type: array, items: { $ref: "#/components/schemas/Run" } }
+    Increment:
+      type: object
+      required: [station, one_g, max, min]
+      properties:
+        station: { type: string }
+        one_g: { type: [number, "null"] }
+        max: { type: [number, "null"] }
+        min: { type: [number, "null"] }
+    Analysis:
+      type: object
+      required: [id, model_id, status, created_at, request, runs]
+      properties:
+        id: { type: string }
+        model_id: { type: string }
+        status: { type: string, enum: [queued, running, done, failed, cancelled] }
+        created_at: { type: integer }
+        request: { $ref: "#/components/schemas/AnalysisRequest" }
+        runs: { type: array, items: { $ref: "#/components/schemas/Run" } }
+        nonlinear_increment: { type: array, items: { $ref: "#/components/schemas/Increment" } }
+    AnalysisList:
+      allOf: [{ $ref: "#/components/schemas/PageInfo" }]
+      type: object
+      required: [items]
+      properties:
+        items: { type: array, items: { $ref: "#/components/schemas/Analysis" } }
+    StationHistory:
+      type: object
+      required: [run_id, kinematics, station, time, encoding]
+      properties:
+        run_id: { type: integer }
+        kinematics: { type: string, enum: [linear, nonlinear] }
+        station: { type: string }
+        encoding: { const: float32, description: Values were stored in single precision. }
+        time: { type: array, items: { type: number } }
+        bending_moment: { type: array, items: { type: number } }
+        in_plane_moment: { type: array, items: { type: number } }
+        torsion: { type: array, items: { type: number } }
+        shear: { type: array, items: { type: number } }
+    AnalysisHistories:
+      type: object
+      required: [analysis_id, station, runs]
+      properties:
+        analysis_id: { type: string }
+        station: { type: string }
+        runs: { type: array, items: { $ref: "#/components/schemas/StationHistory" } }
+    StudyStatus:
+      type: string
+      enum: [running, completed, failed, cancelled]
+    Progress:
+      type: object
+      required: [total, queued, running, done, failed, cancelled]
+      additionalProperties: false
+      properties:
+        total: { type: integer }
+        queued: { type: integer }
+        running: { type: integer }
+        done: { type: integer }
+        failed: { type: integer }
+        cancelled: { type: integer }
+    Study:
+      type: object
+      required: [id, model_id, name, status, parameters, total_runs, shared_runs, created_at, finished_at, progress]
+      additionalProperties: false
+      properties:
+        id: { type: string }
+        model_id: { type: string }
+        name: { type: string }
+        status: { $ref: "#/components/schemas/StudyStatus" }
+        parameters: { type: array, items: { type: string } }
+        total_runs: { type: integer, description: Unique analyses of the plan. }
+        shared_runs: { type: integer, description: Analyses shared between design points of the plan or reused from the tenant's earlier runs. }
+        created_at: { type: integer }
+        finished_at: { type: [integer, "null"] }
+        progress: { $ref: "#/components/schemas/Progress" }
+        error: { type: string }
+    StudyList:
+      allOf: [{ $ref: "#/components/schemas/PageInfo" }]
+      type: object
+      required: [items]
+      properties:
+        items: { type: array, items: { $ref: "#/components/schemas/Study" } }
+    StudyRuns:
+      type: object
+      required: [study_id, items]
+      properties:
+        study_id: { type: string }
+        items:
+          type: array
+          items:
+            type: object
+            required: [analysis_index, run_id, status, error]
+            properties:
+              analysis_index: { type: integer }
+              run_id: { type: integer }
+              status: { $ref: "#/components/schemas/RunStatus" }
+              error: { type: [string, "null"] }
+    Verdict:
+      type: string
+      enum: [local sensitivity adequate, nonlinear re-analysis required]
+    StudyResults:
+      type: object
+      required: [study_id, station, results]
+      properties:
+        study_id: { type: string }
+        station: { type: string }
+        results:
+          type: object
+          required: [allowable_error, design_points, parameters, ranking]
+          properties:
+            allowable_error: { type: number }
+            design_points: { type: array }
+            parameters: { type: array }
+            ranking: { type: array }
+    Derivative:
+      type: [object, "null"]
+      properties:
+        value: { type: number }
+        step: { type: number }
+        richardson: { type: object }
+    SensitivitySide:
+      type: object
+      required: [zeta, zeta_linear, zeta_nonlinear, max_error]
+      properties:
+        zeta: { $ref: "#/components/schemas/Derivative" }
+        zeta_linear: { $ref: "#/components/schemas/Derivative" }
+        zeta_nonlinear: { $ref: "#/components/schemas/Derivative" }
+        max_error: { type: number }
+    Sensitivities:
+      type: object
+      required: [study_id, station, allowable_error, parameters, ranking]
+      properties:
+        study_id: { type: string }
+        station: { type: string }
+        allowable_error: { type: number }
+        parameters:
+          type: array
+          items:
+            type: object
+            required: [parameter, scheme, positive, negative, max_error, peak_change, adequate_range, verdict]
+            properties:
+              parameter: { type: string }
+              label: { type: [string, "null"] }
+              scheme: { type: string, enum: [backward, forward, central] }
+              positive: { $ref: "#/components/schemas/SensitivitySide" }
+              negative: { $ref: "#/components/schemas/SensitivitySide" }
+              max_error: { type: number, description: Largest |Δ − Δ̂| over the range / |M_NL(x₀)|. }
+              peak_change: { type: number }
+              adequate_range: { type: array, items: { type: number }, minItems: 2, maxItems: 2 }
+              verdict: { $ref: "#/components/schemas/Verdict" }
+        ranking:
+          type: array
+          items:
+            type: object
+            required: [rank, parameter, max_error, peak_change, verdict]
+            properties:
+              rank: { type: integer }
+              parameter: { type: string }
+              max_error: { type: number }
+              peak_change: { type: number }
+              verdict: { $ref: "#/components/schemas/Verdict" }
+    Ranking:
+      type: object
+      required: [studies, items]
+      properties:
+        studies: { type: integer }
+        items:
+          type: array
+          items:
+            type: object
+            required: [rank, parameter, studies, reanalysis_required, max_error, mean_max_error]
+            properties:
+              rank: { type: integer }
+              parameter: { type: string }
+              studies: { type: integer }
+              reanalysis_required: { type: integer }
+              max_error: { type: number }
+              mean_max_error: { type: number }

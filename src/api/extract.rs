@@ -1,7 +1,6 @@
 //! Request extractors with the API's error shape: JSON bodies parsed with the JSON path of any
 //! malformed, mistyped or unknown field, and the caller's tenant from its API key.
 
-use axum::body::Bytes;
 use axum::extract::{FromRequest, FromRequestParts, Request};
 use axum::http::StatusCode;
 use axum::http::request::Parts;
@@ -31,22 +30,36 @@ impl<T: DeserializeOwned> FromRequest<AppState> for JsonBody<T> {
                 "expected a body with Content-Type: application/json",
             ));
         }
-        let bytes = Bytes::from_request(req, state).await.map_err(|e| {
-            if e.status() == StatusCode::PAYLOAD_TOO_LARGE {
-                ApiError::new(
-                    StatusCode::PAYLOAD_TOO_LARGE,
-                    "body_too_large",
-                    format!(
-                        "the request body exceeds {} bytes",
-                        state.limits.max_body_bytes
-                    ),
-                )
-            } else {
-                ApiError::bad_request("unreadable_body", e.body_text())
-            }
-        })?;
+        let bytes = read_body(req, state.limits.max_body_bytes).await?;
         parse(&bytes).map(JsonBody)
     }
+}
+
+/// Reads at most `limit` bytes of the body. A larger body answers 413 — after reading (and
+/// discarding) up to 4 × `limit`, so that the client, still sending, receives the answer
+/// instead of a reset connection.
+async fn read_body(req: Request, limit: usize) -> Result<Vec<u8>, ApiError> {
+    use futures_util::StreamExt;
+    let mut stream = req.into_body().into_data_stream();
+    let mut body = Vec::new();
+    let mut total = 0usize;
+    while let Some(chunk) = stream.next().await {
+        let chunk = chunk.map_err(|e| ApiError::bad_request("unreadable_body", e.to_string()))?;
+        total = total.saturating_add(chunk.len());
+        if total <= limit {
+            body.extend_from_slice(&chunk);
+        } else if total > limit.saturating_mul(4) {
+            break;
+        }
+    }
+    if total > limit {
+        return Err(ApiError::new(
+            StatusCode::PAYLOAD_TOO_LARGE,
+            "body_too_large",
+            format!("the request body exceeds {limit} bytes"),
+        ));
+    }
+    Ok(body)
 }
 
 /// Parses `bytes` as `T`; errors name the JSON path.
