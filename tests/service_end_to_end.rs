@@ -49,7 +49,10 @@ fn end_to_end(database_url: &str) {
 
     // Progress also streams as server-sent events: the first event is the study's state.
     let event = service_support::first_event(&url, &format!("/v1/studies/{study_id}/events"));
-    assert!(event.contains("event: progress") || event.contains("event: end"), "{event}");
+    assert!(
+        event.contains("event: progress") || event.contains("event: end"),
+        "{event}"
+    );
     assert!(event.contains(&study_id), "{event}");
 
     let done = api.wait_study(&study_id, Duration::from_secs(1800));
@@ -61,10 +64,21 @@ fn end_to_end(database_url: &str) {
     let params = sens["parameters"].as_array().expect("parameters");
     assert_eq!(params.len(), 6);
     for p in params {
-        assert!(p["positive"]["zeta"]["value"].as_f64().is_some_and(f64::is_finite), "{p}");
-        assert!(p["max_error"].as_f64().is_some_and(|e| e.is_finite() && e >= 0.0));
+        assert!(
+            p["positive"]["zeta"]["value"]
+                .as_f64()
+                .is_some_and(f64::is_finite),
+            "{p}"
+        );
+        assert!(
+            p["max_error"]
+                .as_f64()
+                .is_some_and(|e| e.is_finite() && e >= 0.0)
+        );
         let verdict = p["verdict"].as_str().unwrap_or("");
-        assert!(verdict == "local sensitivity adequate" || verdict == "nonlinear re-analysis required");
+        assert!(
+            verdict == "local sensitivity adequate" || verdict == "nonlinear re-analysis required"
+        );
     }
     // VALIDATION W5 through the service: the wing stiffness ranks first and needs re-analysis
     // at the 0.8 % allowable; the positional and engine parameters do not (the CLI study test
@@ -76,7 +90,10 @@ fn end_to_end(database_url: &str) {
         assert_eq!(r["verdict"], "local sensitivity adequate", "{r}");
     }
     let results = api.ok(&format!("/v1/studies/{study_id}/results"));
-    assert_eq!(results["results"]["design_points"].as_array().map(Vec::len), Some(61));
+    assert_eq!(
+        results["results"]["design_points"].as_array().map(Vec::len),
+        Some(61)
+    );
 
     // A time history of the study's baseline: analysis 0 is the unchanged model, paper gust up,
     // linear; its peak equals the stored peak (float32 storage of the history).
@@ -86,7 +103,9 @@ fn end_to_end(database_url: &str) {
     assert!(items.iter().all(|r| r["status"] == "done"));
     let run_id = items[0]["run_id"].as_i64().expect("run id");
     let run = api.ok(&format!("/v1/runs/{run_id}"));
-    let h = api.ok(&format!("/v1/runs/{run_id}/histories?station=wing_root_right"));
+    let h = api.ok(&format!(
+        "/v1/runs/{run_id}/histories?station=wing_root_right"
+    ));
     let bm: Vec<f64> = h["bending_moment"]
         .as_array()
         .expect("bending moment")
@@ -96,7 +115,10 @@ fn end_to_end(database_url: &str) {
     assert_eq!(bm.len(), h["time"].as_array().map_or(0, Vec::len));
     let stored_max = run["result"]["stations"][0]["max"].as_f64().expect("max");
     let history_max = bm.iter().cloned().fold(f64::MIN, f64::max);
-    assert!(((history_max - stored_max) / stored_max).abs() < 1e-6, "{history_max} vs {stored_max}");
+    assert!(
+        ((history_max - stored_max) / stored_max).abs() < 1e-6,
+        "{history_max} vs {stored_max}"
+    );
 
     // The single analysis: both runs done, Δ reported, histories of both kinematics.
     let a = loop {
@@ -109,25 +131,49 @@ fn end_to_end(database_url: &str) {
     assert_eq!(a["status"], "done", "{a}");
     let inc = &a["nonlinear_increment"][0];
     assert_eq!(inc["station"], "wing_root_right");
-    assert!(inc["max"].as_f64().is_some_and(|d| d.abs() < 0.05 * stored_max.abs()));
-    let h = api.ok(&format!("/v1/analyses/{analysis_id}/histories?station=wing_root_right"));
+    assert!(
+        inc["max"]
+            .as_f64()
+            .is_some_and(|d| d.abs() < 0.05 * stored_max.abs())
+    );
+    let h = api.ok(&format!(
+        "/v1/analyses/{analysis_id}/histories?station=wing_root_right"
+    ));
     assert_eq!(h["runs"].as_array().map(Vec::len), Some(2));
-    let (status, _) = api.get(&format!("/v1/analyses/{analysis_id}/histories?station=nowhere"));
+    let (status, _) = api.get(&format!(
+        "/v1/analyses/{analysis_id}/histories?station=nowhere"
+    ));
     assert_eq!(status, 404);
 
     // Dashboard queries.
     let listed = api.ok("/v1/studies?status=completed&parameter=wing_stiffness");
     assert_eq!(listed["total"], 1);
-    assert_eq!(api.ok("/v1/studies?parameter=no_such_parameter")["total"], 0);
-    assert_eq!(api.ok(&format!("/v1/studies?model_id={model_id}&limit=1"))["items"].as_array().map(Vec::len), Some(1));
-    assert!(api.ok("/v1/runs?status=done&limit=5")["total"].as_i64().unwrap_or(0) >= 244);
+    assert_eq!(
+        api.ok("/v1/studies?parameter=no_such_parameter")["total"],
+        0
+    );
+    assert_eq!(
+        api.ok(&format!("/v1/studies?model_id={model_id}&limit=1"))["items"]
+            .as_array()
+            .map(Vec::len),
+        Some(1)
+    );
+    assert!(
+        api.ok("/v1/runs?status=done&limit=5")["total"]
+            .as_i64()
+            .unwrap_or(0)
+            >= 244
+    );
     let agg = api.ok("/v1/aggregates/ranking");
     assert_eq!(agg["studies"], 1);
     assert_eq!(agg["items"][0]["parameter"], "wing_stiffness");
     assert_eq!(api.ok("/v1/analyses")["total"], 1);
     let (s, metrics) = api.raw("GET", "/metrics", None);
     assert_eq!(s, 200);
-    assert!(metrics.contains("flexloads_runs{status=\"done\"}"), "{metrics}");
+    assert!(
+        metrics.contains("flexloads_runs{status=\"done\"}"),
+        "{metrics}"
+    );
     assert!(metrics.contains("flexloads_worker_runs_completed_total"));
     let (s, yaml) = api.raw("GET", "/v1/openapi.yaml", None);
     assert_eq!(s, 200);
@@ -151,10 +197,24 @@ fn end_to_end(database_url: &str) {
         .output()
         .expect("python3 runs examples/client.py");
     let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(out.status.success(), "client failed: {stdout}\n{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "client failed: {stdout}\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     assert!(stdout.contains("already stored"), "{stdout}");
-    for name in ["wing_stiffness", "wing_position", "tail_position", "engine_position_x", "engine_position_y", "engine_mass"] {
-        assert!(stdout.lines().any(|l| l.starts_with(name)), "{name} missing from\n{stdout}");
+    for name in [
+        "wing_stiffness",
+        "wing_position",
+        "tail_position",
+        "engine_position_x",
+        "engine_position_y",
+        "engine_mass",
+    ] {
+        assert!(
+            stdout.lines().any(|l| l.starts_with(name)),
+            "{name} missing from\n{stdout}"
+        );
     }
     assert!(stdout.contains("nonlinear re-analysis required"));
 

@@ -21,8 +21,15 @@ fn create_key(database_url: &str, tenant: &str, quota: Option<i64>) -> String {
         args.push("--max-queued-runs".into());
         args.push(q.to_string());
     }
-    let out = std::process::Command::new(BIN).args(&args).output().expect("keys create");
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = std::process::Command::new(BIN)
+        .args(&args)
+        .output()
+        .expect("keys create");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v: Value = serde_json::from_slice(&out.stdout).expect("key JSON");
     v["key"].as_str().expect("key").to_string()
 }
@@ -48,7 +55,13 @@ fn bad_input(database_url: &str) {
     let bob = create_key(database_url, "bob", None);
     let (_server, url) = serve(
         database_url,
-        &["--workers", "0", "--require-keys", "--max-body-bytes", "1000000"],
+        &[
+            "--workers",
+            "0",
+            "--require-keys",
+            "--max-body-bytes",
+            "1000000",
+        ],
     );
     let api = Api::new(&url, Some(&alice));
     let anonymous = Api::new(&url, None);
@@ -70,13 +83,22 @@ fn bad_input(database_url: &str) {
     gbj["components"][0]["nodes"][0]["position"] = json!("forward");
     let (s, v) = api.post("/v1/models", &gbj);
     assert_eq!(s, 422, "{v}");
-    assert_eq!(error_of(&v), ("invalid_document", Some("$.components[0].nodes[0].position")));
+    assert_eq!(
+        error_of(&v),
+        (
+            "invalid_document",
+            Some("$.components[0].nodes[0].position")
+        )
+    );
     // Unknown field.
     let mut gbj = example("gbj.json");
     gbj["components"][1]["colour"] = json!("red");
     let (s, v) = api.post("/v1/models", &gbj);
     assert_eq!(s, 422, "{v}");
-    assert_eq!(error_of(&v), ("invalid_document", Some("$.components[1].colour")));
+    assert_eq!(
+        error_of(&v),
+        ("invalid_document", Some("$.components[1].colour"))
+    );
     // A model that parses but is invalid: every issue with its path, code and expectation.
     let mut gbj = example("gbj.json");
     gbj["components"][1]["elements"][0]["section"]["ei1"] = json!(-1.0);
@@ -125,13 +147,22 @@ fn bad_input(database_url: &str) {
     let (s, v) = api.post("/v1/studies", &s1);
     assert_eq!((s, error_of(&v)), (404, ("not_found", Some("$.model"))));
     let (s, v) = intruder.post("/v1/studies", &study);
-    assert_eq!((s, error_of(&v)), (404, ("not_found", Some("$.model"))), "{v}");
+    assert_eq!(
+        (s, error_of(&v)),
+        (404, ("not_found", Some("$.model"))),
+        "{v}"
+    );
     // An invalid delta: removing more engine mass than there is makes the model invalid.
     let mut s2 = study.clone();
     s2["parameters"] = json!([{ "parameter": "engine_mass", "baseline": 0.0, "lower": -2.0, "upper": 0.0, "step": 1.0, "scheme": "backward" }]);
     let (s, v) = api.post("/v1/studies", &s2);
     assert_eq!(s, 422, "{v}");
-    assert!(v["error"]["path"].as_str().is_some_and(|p| p.starts_with("$.parameters[0]")), "{v}");
+    assert!(
+        v["error"]["path"]
+            .as_str()
+            .is_some_and(|p| p.starts_with("$.parameters[0]")),
+        "{v}"
+    );
     // A bound that is not a whole number of steps.
     let mut s3 = study.clone();
     s3["parameters"][0]["step"] = json!(0.07);
@@ -142,19 +173,31 @@ fn bad_input(database_url: &str) {
     let mut s4 = study.clone();
     s4["flight"]["airspeed"] = json!(-1.0);
     let (s, v) = api.post("/v1/studies", &s4);
-    assert_eq!((s, error_of(&v)), (422, ("invalid_value", Some("$.flight.airspeed"))));
+    assert_eq!(
+        (s, error_of(&v)),
+        (422, ("invalid_value", Some("$.flight.airspeed")))
+    );
     let mut a = example("gbj-paper-gust.json");
     a["model"] = json!(model_id);
     a["options"]["step"] = json!(0.0);
     let (s, v) = api.post("/v1/analyses", &a);
-    assert_eq!((s, error_of(&v)), (422, ("invalid_value", Some("$.options.step"))));
+    assert_eq!(
+        (s, error_of(&v)),
+        (422, ("invalid_value", Some("$.options.step")))
+    );
     a["options"]["step"] = json!(1e-7);
     let (s, v) = api.post("/v1/analyses", &a);
-    assert_eq!((s, error_of(&v)), (422, ("too_large", Some("$.options.duration"))));
+    assert_eq!(
+        (s, error_of(&v)),
+        (422, ("too_large", Some("$.options.duration")))
+    );
     a["options"]["step"] = json!(0.0025);
     a["kinematics"] = json!("quantum");
     let (s, v) = api.post("/v1/analyses", &a);
-    assert_eq!((s, error_of(&v)), (422, ("invalid_document", Some("$.kinematics"))));
+    assert_eq!(
+        (s, error_of(&v)),
+        (422, ("invalid_document", Some("$.kinematics")))
+    );
     // The per-tenant bound: the paper study's 244 runs exceed alice's 50; nothing is stored.
     let (s, v) = api.post("/v1/studies", &study);
     assert_eq!((s, error_of(&v).0), (429, "quota_exceeded"), "{v}");
@@ -185,7 +228,11 @@ fn bad_input(database_url: &str) {
     assert_eq!(s, 202, "{queued}");
     let sid = queued["id"].as_str().expect("id").to_string();
     assert_eq!(queued["total_runs"], 12);
-    for path in [format!("/v1/studies/{sid}"), format!("/v1/studies/{sid}/runs"), format!("/v1/studies/{sid}/sensitivities")] {
+    for path in [
+        format!("/v1/studies/{sid}"),
+        format!("/v1/studies/{sid}/runs"),
+        format!("/v1/studies/{sid}/sensitivities"),
+    ] {
         let (s, _) = intruder.get(&path);
         assert_eq!(s, 404, "{path}");
     }
@@ -201,6 +248,13 @@ fn bad_input(database_url: &str) {
     assert_eq!(v["progress"]["cancelled"], 12);
     let (s, v) = api.get(&format!("/v1/studies/{sid}/sensitivities"));
     assert_eq!((s, error_of(&v).0), (409, "no_results"));
+    // Date and status filters of the listing.
+    let created = queued["created_at"].as_i64().expect("created_at");
+    assert_eq!(api.ok(&format!("/v1/studies?since={created}"))["total"], 1);
+    assert_eq!(api.ok(&format!("/v1/studies?until={created}"))["total"], 0);
+    assert_eq!(api.ok("/v1/studies?status=cancelled")["total"], 1);
+    assert_eq!(api.ok("/v1/studies?status=running")["total"], 0);
+    assert_eq!(api.ok("/v1/runs?status=cancelled")["total"], 12);
 
     for a in [&api, &anonymous, &intruder, &forged] {
         a.check_conformance();
@@ -221,7 +275,14 @@ fn postgres_bad_input_and_tenants() {
 #[test]
 fn public_bind_requires_keys() {
     let out = std::process::Command::new(BIN)
-        .args(["serve", "--bind", "0.0.0.0:0", "--workers", "0", "--database-url"])
+        .args([
+            "serve",
+            "--bind",
+            "0.0.0.0:0",
+            "--workers",
+            "0",
+            "--database-url",
+        ])
         .arg(fresh_sqlite())
         .output()
         .expect("serve");

@@ -16,7 +16,15 @@ fn killed_worker_loses_no_run() {
     let api = Api::new(&url, None);
     let worker = |name: &str| {
         spawn(
-            &["worker", "--database-url", &db, "--workers", "1", "--lease-seconds", "2"],
+            &[
+                "worker",
+                "--database-url",
+                &db,
+                "--workers",
+                "1",
+                "--lease-seconds",
+                "2",
+            ],
             &[("HOSTNAME", name)],
             "started",
         )
@@ -54,7 +62,10 @@ fn killed_worker_loses_no_run() {
         if done >= 4 && query_i64(&db, &held)[0][0] == 1 {
             break;
         }
-        assert!(start.elapsed() < Duration::from_secs(600), "the doomed worker never held a run");
+        assert!(
+            start.elapsed() < Duration::from_secs(600),
+            "the doomed worker never held a run"
+        );
         std::thread::sleep(Duration::from_millis(20));
     }
     doomed.child.kill().expect("SIGKILL");
@@ -76,9 +87,18 @@ fn killed_worker_loses_no_run() {
          SUM(CASE WHEN status = 'done' AND result IS NOT NULL THEN 1 ELSE 0 END) FROM runs",
     );
     assert_eq!(rows[0], vec![total, total, total]);
-    let attempts = query_i64(&db, &format!("SELECT attempts FROM runs WHERE id = {orphan}"));
-    assert_eq!(attempts[0][0], 2, "the orphaned run was claimed again after its lease expired");
-    let links = query_i64(&db, &format!("SELECT COUNT(*) FROM study_runs WHERE study_id = '{id}'"));
+    let attempts = query_i64(
+        &db,
+        &format!("SELECT attempts FROM runs WHERE id = {orphan}"),
+    );
+    assert_eq!(
+        attempts[0][0], 2,
+        "the orphaned run was claimed again after its lease expired"
+    );
+    let links = query_i64(
+        &db,
+        &format!("SELECT COUNT(*) FROM study_runs WHERE study_id = '{id}'"),
+    );
     assert_eq!(links[0][0], total);
     let sens = api.ok(&format!("/v1/studies/{id}/sensitivities"));
     assert_eq!(sens["parameters"][0]["parameter"], "engine_mass");

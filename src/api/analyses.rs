@@ -11,8 +11,8 @@ use serde_json::{Value, json};
 
 use super::AppState;
 use super::error::{ApiError, ApiResult};
-use super::extract::{Caller, JsonBody, QueryParams};
-use super::models::{PageQuery, blocking, store_model};
+use super::extract::{Caller, JsonBody, QueryParams, page};
+use super::models::{blocking, store_model};
 use crate::analysis::{AnalysisRequest, ModelSource};
 use crate::jobs::analysis_runs;
 use crate::model::StickModel;
@@ -190,11 +190,7 @@ pub async fn list(
     Caller(tenant): Caller,
     QueryParams(q): QueryParams<ListQuery>,
 ) -> ApiResult<Json<Value>> {
-    let page = PageQuery {
-        limit: q.limit,
-        offset: q.offset,
-    }
-    .page(s.limits.max_page)?;
+    let page = page(q.limit, q.offset, s.limits.max_page)?;
     let (ids, total) = s
         .store
         .analyses(&tenant.id, q.model_id.as_deref(), page)

@@ -131,3 +131,43 @@ impl<T: DeserializeOwned, S: Send + Sync> FromRequestParts<S> for QueryParams<T>
             .map_err(|e| ApiError::bad_request("invalid_query", e.body_text()).at("?"))
     }
 }
+
+/// The page of `?limit=&offset=` (default 50 from 0; limit in 1..=max).
+pub fn page(
+    limit: Option<i64>,
+    offset: Option<i64>,
+    max: i64,
+) -> Result<crate::store::Page, ApiError> {
+    let limit = limit.unwrap_or(50);
+    let offset = offset.unwrap_or(0);
+    if !(1..=max).contains(&limit) {
+        return Err(ApiError::bad_request(
+            "invalid_query",
+            format!("limit must be in 1..={max}, found {limit}"),
+        )
+        .at("?limit"));
+    }
+    if offset < 0 {
+        return Err(ApiError::bad_request("invalid_query", "offset must be ≥ 0").at("?offset"));
+    }
+    Ok(crate::store::Page { limit, offset })
+}
+
+/// A `?status=` filter parsed by `parse`; `allowed` lists the accepted values for the message.
+pub fn status_filter<T>(
+    value: Option<&str>,
+    parse: fn(&str) -> Option<T>,
+    allowed: &str,
+) -> Result<Option<T>, ApiError> {
+    value
+        .map(|x| {
+            parse(x).ok_or_else(|| {
+                ApiError::bad_request(
+                    "invalid_query",
+                    format!("status must be {allowed}, found {x:?}"),
+                )
+                .at("?status")
+            })
+        })
+        .transpose()
+}

@@ -25,19 +25,7 @@ pub struct PageQuery {
 
 impl PageQuery {
     pub fn page(&self, max: i64) -> ApiResult<Page> {
-        let limit = self.limit.unwrap_or(50);
-        let offset = self.offset.unwrap_or(0);
-        if !(1..=max).contains(&limit) {
-            return Err(ApiError::bad_request(
-                "invalid_query",
-                format!("limit must be in 1..={max}, found {limit}"),
-            )
-            .at("?limit"));
-        }
-        if offset < 0 {
-            return Err(ApiError::bad_request("invalid_query", "offset must be ≥ 0").at("?offset"));
-        }
-        Ok(Page { limit, offset })
+        super::extract::page(self.limit, self.offset, max)
     }
 }
 

@@ -11,8 +11,7 @@ use serde_json::{Value, json};
 use super::AppState;
 use super::analyses::{run_view, station_histories};
 use super::error::{ApiError, ApiResult};
-use super::extract::{Caller, QueryParams};
-use super::models::PageQuery;
+use super::extract::{Caller, QueryParams, page, status_filter};
 use crate::store::{RunRow, RunStatus};
 
 #[derive(Debug, Deserialize)]
@@ -28,21 +27,12 @@ pub async fn runs(
     Caller(tenant): Caller,
     QueryParams(q): QueryParams<RunsQuery>,
 ) -> ApiResult<Json<Value>> {
-    let page = PageQuery {
-        limit: q.limit,
-        offset: q.offset,
-    }
-    .page(s.limits.max_page)?;
-    let status = match q.status.as_deref() {
-        None => None,
-        Some(x) => Some(RunStatus::parse(x).ok_or_else(|| {
-            ApiError::bad_request(
-                "invalid_query",
-                format!("status must be queued, running, done, failed or cancelled, found {x:?}"),
-            )
-            .at("?status")
-        })?),
-    };
+    let page = page(q.limit, q.offset, s.limits.max_page)?;
+    let status = status_filter(
+        q.status.as_deref(),
+        RunStatus::parse,
+        "queued, running, done, failed or cancelled",
+    )?;
     let (rows, total) = s.store.runs(&tenant.id, status, page).await?;
     let items: Vec<Value> = rows
         .iter()

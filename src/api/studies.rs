@@ -17,8 +17,8 @@ use serde_json::{Value, json};
 use super::AppState;
 use super::analyses::{quota_error, resolve_model};
 use super::error::{ApiError, ApiResult};
-use super::extract::{Caller, JsonBody, QueryParams};
-use super::models::{PageQuery, blocking};
+use super::extract::{Caller, JsonBody, QueryParams, page, status_filter};
+use super::models::blocking;
 use crate::analysis::ModelSource;
 use crate::jobs::study_runs;
 use crate::store::{NewStudy, Store, StudyFilter, StudyRow, StudyStatus};
@@ -116,21 +116,12 @@ pub async fn list(
     Caller(tenant): Caller,
     QueryParams(q): QueryParams<ListQuery>,
 ) -> ApiResult<Json<Value>> {
-    let page = PageQuery {
-        limit: q.limit,
-        offset: q.offset,
-    }
-    .page(s.limits.max_page)?;
-    let status = match q.status.as_deref() {
-        None => None,
-        Some(x) => Some(StudyStatus::parse(x).ok_or_else(|| {
-            ApiError::bad_request(
-                "invalid_query",
-                format!("status must be running, completed, failed or cancelled, found {x:?}"),
-            )
-            .at("?status")
-        })?),
-    };
+    let page = page(q.limit, q.offset, s.limits.max_page)?;
+    let status = status_filter(
+        q.status.as_deref(),
+        StudyStatus::parse,
+        "running, completed, failed or cancelled",
+    )?;
     let filter = StudyFilter {
         status,
         model_id: q.model_id,

@@ -289,3 +289,58 @@ pub fn study_runs(
         parameters: names.into_keys().collect(),
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::reference::gbj;
+
+    #[test]
+    fn model_size_limits_name_the_count() {
+        let limits = SubmissionLimits {
+            max_nodes: 10,
+            ..SubmissionLimits::default()
+        };
+        match prepare_upload(gbj(1), &limits) {
+            Err(SubmissionError::TooLarge { path, limit, found }) => {
+                assert_eq!(path, "$.components[*].nodes");
+                assert_eq!(limit, 10);
+                assert!(found > 10);
+            }
+            other => panic!("expected TooLarge, got {other:?}"),
+        }
+        let limits = SubmissionLimits {
+            max_elements: 3,
+            ..SubmissionLimits::default()
+        };
+        assert!(matches!(
+            prepare_upload(gbj(1), &limits),
+            Err(SubmissionError::TooLarge { .. })
+        ));
+    }
+
+    #[test]
+    fn canonical_form_is_stable_and_identifies_the_content() {
+        let limits = SubmissionLimits::default();
+        let a = prepare_upload(gbj(1), &limits).expect("valid");
+        let b = prepare_upload(gbj(1), &limits).expect("valid");
+        assert_eq!(a.canonical, b.canonical);
+        let c = prepare_upload(gbj(2), &limits).expect("valid");
+        assert_ne!(a.canonical.hash, c.canonical.hash);
+        // The canonical document is SI and re-validates to the same canonical form.
+        let again = StickModel::from_json_str(&a.canonical.document).expect("parses");
+        let d = prepare_upload(again, &limits).expect("valid");
+        assert_eq!(d.canonical.hash, a.canonical.hash);
+    }
+
+    #[test]
+    fn step_count_is_bounded() {
+        let limits = SubmissionLimits::default();
+        assert!(check_steps(1.5, 0.0025, &limits).is_ok());
+        assert!(matches!(
+            check_steps(1.5, 1e-9, &limits),
+            Err(SubmissionError::TooLarge { .. })
+        ));
+        assert!(check_steps(f64::INFINITY, 0.0025, &limits).is_err());
+    }
+}

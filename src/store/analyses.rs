@@ -4,7 +4,7 @@
 use sqlx::Row;
 
 use super::runs::{NewRun, enqueue};
-use super::studies::QuotaExceeded;
+use super::studies::{QuotaExceeded, over_quota};
 use super::{Page, RunRow, Store, StoreError, Tenant, now_ms, random_id};
 
 /// An analysis to create.
@@ -57,19 +57,9 @@ impl Store {
             .execute(&mut *tx)
             .await?;
         }
-        let active: i64 = sqlx::query(
-            "SELECT COUNT(*) FROM runs WHERE tenant_id = $1 AND status IN ('queued', 'running')",
-        )
-        .bind(&tenant.id)
-        .fetch_one(&mut *tx)
-        .await?
-        .try_get(0)?;
-        if active > tenant.max_queued_runs {
+        if let Some(q) = over_quota(&mut tx, tenant).await? {
             tx.rollback().await?;
-            return Ok(Err(QuotaExceeded {
-                active,
-                limit: tenant.max_queued_runs,
-            }));
+            return Ok(Err(q));
         }
         tx.commit().await?;
         Ok(Ok(id))

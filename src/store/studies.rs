@@ -143,6 +143,25 @@ pub struct QuotaExceeded {
     pub limit: i64,
 }
 
+/// The tenant's active runs if they exceed its bound (checked inside the submitting
+/// transaction, after its runs were enqueued).
+pub(super) async fn over_quota(
+    conn: &mut sqlx::AnyConnection,
+    tenant: &super::Tenant,
+) -> Result<Option<QuotaExceeded>, StoreError> {
+    let active: i64 = sqlx::query(
+        "SELECT COUNT(*) FROM runs WHERE tenant_id = $1 AND status IN ('queued', 'running')",
+    )
+    .bind(&tenant.id)
+    .fetch_one(&mut *conn)
+    .await?
+    .try_get(0)?;
+    Ok((active > tenant.max_queued_runs).then_some(QuotaExceeded {
+        active,
+        limit: tenant.max_queued_runs,
+    }))
+}
+
 impl Store {
     /// Creates the study and enqueues its runs (reusing the tenant's identical runs) in one
     /// transaction; nothing is stored if the tenant's bound on active runs would be exceeded.
@@ -161,19 +180,9 @@ impl Store {
             reused += i64::from(!created);
             links.push((*index, run_id));
         }
-        let active: i64 = sqlx::query(
-            "SELECT COUNT(*) FROM runs WHERE tenant_id = $1 AND status IN ('queued', 'running')",
-        )
-        .bind(&tenant.id)
-        .fetch_one(&mut *tx)
-        .await?
-        .try_get(0)?;
-        if active > tenant.max_queued_runs {
+        if let Some(q) = over_quota(&mut tx, tenant).await? {
             tx.rollback().await?;
-            return Ok(Err(QuotaExceeded {
-                active,
-                limit: tenant.max_queued_runs,
-            }));
+            return Ok(Err(q));
         }
         sqlx::query(
             "INSERT INTO studies (id, tenant_id, model_id, name, definition, parameters, status, \

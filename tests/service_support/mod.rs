@@ -27,14 +27,18 @@ fn unique(prefix: &str) -> String {
     format!("{prefix}_{}_{}", std::process::id(), nanos % 1_000_000_000)
 }
 
+fn runtime() -> tokio::runtime::Runtime {
+    tokio::runtime::Builder::new_current_thread()
+        .enable_all()
+        .build()
+        .expect("runtime")
+}
+
 /// A new, empty PostgreSQL database; its URL.
 pub fn fresh_postgres() -> String {
     let admin = postgres_admin_url();
     let name = unique("flexloads_test");
-    let rt = tokio::runtime::Builder::new_current_thread()
-        .enable_all()
-        .build()
-        .expect("runtime");
+    let rt = runtime();
     rt.block_on(async {
         sqlx::any::install_default_drivers();
         let pool = sqlx::AnyPool::connect(&admin).await.unwrap_or_else(|e| {
@@ -46,7 +50,10 @@ pub fn fresh_postgres() -> String {
             .expect("create database");
         pool.close().await;
     });
-    let base = admin.rsplit_once('/').map_or(admin.as_str(), |(b, _)| b).to_string();
+    let base = admin
+        .rsplit_once('/')
+        .map_or(admin.as_str(), |(b, _)| b)
+        .to_string();
     format!("{base}/{name}")
 }
 
@@ -59,10 +66,7 @@ pub fn fresh_sqlite() -> String {
 
 /// Runs `sql` on `url` and returns the rows as JSON-ish strings (for inspecting the store).
 pub fn query_i64(url: &str, sql: &str) -> Vec<Vec<i64>> {
-    let rt = tokio::runtime::Builder::new_current_thread()
-        .enable_all()
-        .build()
-        .expect("runtime");
+    let rt = runtime();
     rt.block_on(async {
         use sqlx::Row;
         sqlx::any::install_default_drivers();
@@ -70,7 +74,11 @@ pub fn query_i64(url: &str, sql: &str) -> Vec<Vec<i64>> {
         let rows = sqlx::query(sql).fetch_all(&pool).await.expect("query");
         let out = rows
             .iter()
-            .map(|r| (0..r.len()).map(|i| r.try_get::<i64, _>(i).expect("i64")).collect())
+            .map(|r| {
+                (0..r.len())
+                    .map(|i| r.try_get::<i64, _>(i).expect("i64"))
+                    .collect()
+            })
             .collect();
         pool.close().await;
         out
@@ -124,7 +132,13 @@ pub fn spawn(args: &[&str], envs: &[(&str, &str)], ready: &str) -> Process {
 
 /// `flexloads serve` on an OS-chosen loopback port.
 pub fn serve(database_url: &str, extra: &[&str]) -> (Process, String) {
-    let mut args = vec!["serve", "--bind", "127.0.0.1:0", "--database-url", database_url];
+    let mut args = vec![
+        "serve",
+        "--bind",
+        "127.0.0.1:0",
+        "--database-url",
+        database_url,
+    ];
     args.extend_from_slice(extra);
     let p = spawn(&args, &[], "listening on");
     let url = p
@@ -274,7 +288,8 @@ pub struct Contract {
 
 impl Contract {
     pub fn load() -> Contract {
-        let text = std::fs::read_to_string(format!("{ROOT}/api/openapi.yaml")).expect("openapi.yaml");
+        let text =
+            std::fs::read_to_string(format!("{ROOT}/api/openapi.yaml")).expect("openapi.yaml");
         let doc: Value = serde_norway::from_str(&text).expect("openapi.yaml parses as YAML");
         Contract { doc }
     }
@@ -309,14 +324,28 @@ impl Contract {
     pub fn check(&self, e: &Exchange) {
         let Some(template) = self.template(&e.path) else {
             // Unknown routes must answer the JSON error shape with 404.
-            assert_eq!(e.status, 404, "{} {} is not in the contract", e.method, e.path);
-            self.validate(&serde_json::json!({"$ref": "#/components/schemas/Error"}), e);
+            assert_eq!(
+                e.status, 404,
+                "{} {} is not in the contract",
+                e.method, e.path
+            );
+            self.validate(
+                &serde_json::json!({"$ref": "#/components/schemas/Error"}),
+                e,
+            );
             return;
         };
         let op = &self.doc["paths"][&template][e.method.to_lowercase()];
         if op.is_null() {
-            assert_eq!(e.status, 405, "{} {template} is not in the contract", e.method);
-            self.validate(&serde_json::json!({"$ref": "#/components/schemas/Error"}), e);
+            assert_eq!(
+                e.status, 405,
+                "{} {template} is not in the contract",
+                e.method
+            );
+            self.validate(
+                &serde_json::json!({"$ref": "#/components/schemas/Error"}),
+                e,
+            );
             return;
         }
         let mut response = op["responses"][e.status.to_string()].clone();
@@ -334,7 +363,11 @@ impl Contract {
         let content = &response["content"];
         let media = content
             .as_object()
-            .and_then(|m| m.keys().find(|k| e.content_type.starts_with(k.as_str())).cloned())
+            .and_then(|m| {
+                m.keys()
+                    .find(|k| e.content_type.starts_with(k.as_str()))
+                    .cloned()
+            })
             .unwrap_or_else(|| {
                 panic!(
                     "{} {template} {}: content type {:?} not documented",
@@ -382,8 +415,13 @@ pub fn first_event(base: &str, path: &str) -> String {
     use std::io::{Read, Write};
     let addr = base.trim_start_matches("http://");
     let mut s = std::net::TcpStream::connect(addr).expect("connect");
-    s.set_read_timeout(Some(Duration::from_secs(30))).expect("timeout");
-    write!(s, "GET {path} HTTP/1.1\r\nHost: {addr}\r\nAccept: text/event-stream\r\n\r\n").expect("write");
+    s.set_read_timeout(Some(Duration::from_secs(30)))
+        .expect("timeout");
+    write!(
+        s,
+        "GET {path} HTTP/1.1\r\nHost: {addr}\r\nAccept: text/event-stream\r\n\r\n"
+    )
+    .expect("write");
     let mut got = Vec::new();
     let mut buf = [0u8; 4096];
     loop {
