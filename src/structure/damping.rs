@@ -1,6 +1,11 @@
 //! Modal damping on the elastic modes of the reference configuration (DESIGN §4):
 //! C = (M·Φ)·diag(2ζω)·(M·Φ)ᵀ, applied to the velocity with its rigid-body part removed, so that
 //! rigid-body motion is never damped even far from the reference attitude.
+//!
+//! Stored exactly but compactly: M is block diagonal in the independent nodes, M_b = L_bᵀ·L_b
+//! with L_b the rows √λ·vᵀ of the block's eigen-decomposition (massless directions dropped), so
+//! C = Lᵀ·G·L with the dense core G = Ψ·diag(2ζω)·Ψᵀ, Ψ = L·Φ (r × r, r = rank M): one dense
+//! product of the size of the massive DOFs per evaluation instead of two of n × modes.
 
 use faer::Mat;
 use nalgebra::{Matrix6, Vector3, Vector6};
@@ -8,14 +13,21 @@ use nalgebra::{Matrix6, Vector3, Vector6};
 use super::assembly::LinearStructure;
 use super::modes::NormalModes;
 
+/// Eigenvalues of a node's mass block below this fraction of its largest are massless.
+const MASSLESS_FRACTION: f64 = 1e-13;
+
 /// Low-rank modal damping operator.
 #[derive(Debug, Clone)]
 pub struct ModalDamping {
-    /// M·φᵢ of each damped mode, column-major (column i at [i·n, (i+1)·n)).
-    m_phi: Vec<f64>,
     n: usize,
-    /// 2ζᵢωᵢ.
+    /// 2ζᵢωᵢ of each damped mode.
     coefficients: Vec<f64>,
+    /// Per independent node block: its rows of L (6 values each) and their first row in w = L·v.
+    factors: Vec<(usize, Vec<[f64; 6]>)>,
+    /// Rank of M (length of w).
+    rank: usize,
+    /// G = Ψ·diag(2ζω)·Ψᵀ, column-major r × r.
+    core: Vec<f64>,
     /// Remove the rigid-body part of the velocity first (free models).
     free: bool,
     /// 6×6 mass blocks of the independent nodes (the reduced M is block diagonal).
@@ -25,29 +37,56 @@ pub struct ModalDamping {
 impl ModalDamping {
     /// Damping ratio `ratio` on every elastic mode of `modes`.
     pub fn new(s: &LinearStructure, modes: &NormalModes, ratio: f64) -> Self {
-        let elastic: Vec<usize> = (modes.rigid_body_count..modes.omega.len()).collect();
-        let phi = Mat::from_fn(s.dof_count(), elastic.len(), |i, j| {
-            modes.shapes[(i, elastic[j])]
-        });
-        let product = &s.mass * &phi;
         let n = s.dof_count();
-        let m_phi = (0..elastic.len())
-            .flat_map(|j| (0..n).map(move |i| (i, j)))
-            .map(|(i, j)| product[(i, j)])
-            .collect();
-        let coefficients = elastic
+        let elastic: Vec<usize> = (modes.rigid_body_count..modes.omega.len()).collect();
+        let coefficients: Vec<f64> = elastic
             .iter()
             .map(|&i| 2.0 * ratio * modes.omega[i])
             .collect();
-        let blocks = s
-            .independent_bodies()
-            .iter()
-            .map(|b| b.mass_matrix())
+        let blocks: Vec<Matrix6<f64>> = mass_blocks(s);
+        let mut factors = Vec::with_capacity(blocks.len());
+        let mut rank = 0;
+        for m in &blocks {
+            let e = m.symmetric_eigen();
+            let max = e.eigenvalues.amax();
+            let mut order: Vec<usize> = (0..6)
+                .filter(|&i| max > 0.0 && e.eigenvalues[i] > MASSLESS_FRACTION * max)
+                .collect();
+            order.sort_unstable();
+            let rows: Vec<[f64; 6]> = order
+                .iter()
+                .map(|&i| {
+                    let scale = e.eigenvalues[i].sqrt();
+                    std::array::from_fn(|k| scale * e.eigenvectors[(k, i)])
+                })
+                .collect();
+            factors.push((rank, rows));
+            rank += factors.last().map_or(0, |f| f.1.len());
+        }
+        // Ψ·diag(√(2ζω)) column by column, then G = (ΨD½)(ΨD½)ᵀ.
+        let mut psi = Mat::<f64>::zeros(rank, elastic.len());
+        for (c, (&mode, &coef)) in elastic.iter().zip(&coefficients).enumerate() {
+            let scale = coef.max(0.0).sqrt();
+            for (b, (first, rows)) in factors.iter().enumerate() {
+                for (i, row) in rows.iter().enumerate() {
+                    let dot: f64 = (0..6)
+                        .map(|k| row[k] * modes.shapes[(6 * b + k, mode)])
+                        .sum();
+                    psi[(first + i, c)] = dot * scale;
+                }
+            }
+        }
+        let g = &psi * psi.transpose();
+        let core = (0..rank)
+            .flat_map(|j| (0..rank).map(move |i| (i, j)))
+            .map(|(i, j)| 0.5 * (g[(i, j)] + g[(j, i)]))
             .collect();
         ModalDamping {
-            m_phi,
             n,
             coefficients,
+            factors,
+            rank,
+            core,
             free: modes.rigid_body_count > 0,
             blocks,
         }
@@ -70,15 +109,80 @@ impl ModalDamping {
         } else {
             v
         };
+        let mut w = vec![0.0; self.rank];
+        for (b, (first, rows)) in self.factors.iter().enumerate() {
+            let vb = &v_el[6 * b..6 * b + 6];
+            for (i, row) in rows.iter().enumerate() {
+                w[first + i] = (0..6).map(|k| row[k] * vb[k]).sum();
+            }
+        }
+        let mut u = vec![0.0; self.rank];
+        if self.rank > 0 {
+            for (col, wj) in self.core.chunks_exact(self.rank).zip(&w) {
+                for (ui, g) in u.iter_mut().zip(col) {
+                    *ui += g * wj;
+                }
+            }
+        }
         let mut out = vec![0.0; self.n];
-        for (col, c) in self.m_phi.chunks_exact(self.n).zip(&self.coefficients) {
-            let modal: f64 = col.iter().zip(v_el).map(|(a, b)| a * b).sum::<f64>() * c;
-            for (o, a) in out.iter_mut().zip(col) {
-                *o += a * modal;
+        for (b, (first, rows)) in self.factors.iter().enumerate() {
+            for (i, row) in rows.iter().enumerate() {
+                for k in 0..6 {
+                    out[6 * b + k] += row[k] * u[first + i];
+                }
             }
         }
         out
     }
+
+    /// Adds `scale`·C to a dense n × n matrix (column-major, `a[i + n·j]`).
+    pub fn add_to_dense(&self, a: &mut [f64], scale: f64) {
+        let (n, r) = (self.n, self.rank);
+        // L row i as (block, values).
+        let mut rows = Vec::with_capacity(r);
+        for (b, (_, rs)) in self.factors.iter().enumerate() {
+            rows.extend(rs.iter().map(|row| (b, row)));
+        }
+        // T = G·L (r × n), then C = Lᵀ·T.
+        let mut t = vec![0.0; r * n];
+        for (j, &(b, row)) in rows.iter().enumerate() {
+            let col = &self.core[j * r..(j + 1) * r];
+            for k in 0..6 {
+                let dst = &mut t[(6 * b + k) * r..(6 * b + k + 1) * r];
+                for (d, g) in dst.iter_mut().zip(col) {
+                    *d += g * row[k];
+                }
+            }
+        }
+        for c in 0..n {
+            let tc = &t[c * r..(c + 1) * r];
+            for (i, &(b, row)) in rows.iter().enumerate() {
+                let value = tc[i] * scale;
+                for k in 0..6 {
+                    a[6 * b + k + n * c] += row[k] * value;
+                }
+            }
+        }
+    }
+}
+
+/// The 6×6 diagonal blocks of the reduced mass matrix (it is block diagonal: lumped bodies).
+fn mass_blocks(s: &LinearStructure) -> Vec<Matrix6<f64>> {
+    let m = &s.mass;
+    let col_ptr = m.symbolic().col_ptr();
+    let row_idx = m.symbolic().row_idx();
+    let val = m.val();
+    let mut blocks = vec![Matrix6::<f64>::zeros(); s.dof_count() / 6];
+    for c in 0..m.ncols() {
+        for p in col_ptr[c]..col_ptr[c + 1] {
+            let r = row_idx[p];
+            debug_assert_eq!(r / 6, c / 6, "the reduced mass matrix is block diagonal");
+            if r / 6 == c / 6 {
+                blocks[c / 6][(r % 6, c % 6)] += val[p];
+            }
+        }
+    }
+    blocks
 }
 
 /// v − P·v with P the M-orthogonal projection on the rigid-body velocity fields of the current
@@ -116,4 +220,44 @@ fn remove_rigid_velocity(
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::structure::ModalAnalysis;
+
+    /// The compact form equals the defining product (M·Φ)·diag(2ζω)·(M·Φ)ᵀ·v.
+    #[test]
+    fn compact_form_equals_the_modal_product() {
+        let model = crate::reference::gbj(1).validate().expect("valid");
+        let s = LinearStructure::new(&model).expect("structure");
+        let modes = ModalAnalysis::default().solve(&s).expect("modes");
+        let d = ModalDamping::new(&s, &modes, 0.02);
+        let n = s.dof_count();
+        let v: Vec<f64> = (0..n)
+            .map(|i| ((i * 37 % 101) as f64 / 50.0) - 1.0)
+            .collect();
+        let mphi = &s.mass * &modes.shapes;
+        let mut expected = vec![0.0; n];
+        for j in modes.rigid_body_count..modes.omega.len() {
+            let c = 2.0 * 0.02 * modes.omega[j];
+            let eta: f64 = (0..n).map(|i| mphi[(i, j)] * v[i]).sum();
+            for (i, e) in expected.iter_mut().enumerate() {
+                *e += mphi[(i, j)] * c * eta;
+            }
+        }
+        let got = d.force(&[], &v, false);
+        let scale = expected.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+        for (g, e) in got.iter().zip(&expected) {
+            assert!((g - e).abs() <= 1e-11 * scale, "{g} vs {e}");
+        }
+        let mut dense = vec![0.0; n * n];
+        d.add_to_dense(&mut dense, 1.0);
+        for (i, e) in expected.iter().enumerate() {
+            let row: f64 = (0..n).map(|j| dense[i + n * j] * v[j]).sum();
+            assert!((row - e).abs() <= 1e-11 * scale, "{row} vs {e}");
+        }
+        assert_eq!(d.mode_count(), modes.omega.len() - modes.rigid_body_count);
+    }
 }
