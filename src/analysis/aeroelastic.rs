@@ -11,6 +11,7 @@ use crate::aero::linear::{
     COL_ACCELERATION, COL_CONTROL, COL_DISPLACEMENT, COL_LAG, COL_VELOCITY, ROW_INCIDENCE,
     ROW_LOADS,
 };
+use crate::aero::vlm::{VlmError, VlmSolution};
 use crate::aero::{
     AeroOptions, AeroState, AeroStrips, FlightCondition, GustEncounter, KUSSNER,
     Kinematics as AeroKinematics, NodeAcceleration, NodeMotion, StripAero, StripError, VlmOptions,
@@ -80,6 +81,28 @@ impl AeroelasticModel {
         zeta: f64,
         vlm: bool,
     ) -> Result<Self, AeroelasticError> {
+        Self::build(model, flight, zeta, vlm, None)
+    }
+
+    /// As [`AeroelasticModel::new`], taking the vortex-lattice solution from `cache` when the
+    /// same lattice was solved before (a study's design points that move no lifting surface).
+    pub fn with_vlm_cache(
+        model: &ValidatedModel,
+        flight: FlightPoint,
+        zeta: f64,
+        vlm: bool,
+        cache: &VlmCache,
+    ) -> Result<Self, AeroelasticError> {
+        Self::build(model, flight, zeta, vlm, Some(cache))
+    }
+
+    fn build(
+        model: &ValidatedModel,
+        flight: FlightPoint,
+        zeta: f64,
+        vlm: bool,
+        cache: Option<&VlmCache>,
+    ) -> Result<Self, AeroelasticError> {
         let linear = LinearStructure::new(model)?;
         let modes = ModalAnalysis::default().solve(&linear)?;
         let damping = ModalDamping::new(&linear, &modes, zeta);
@@ -91,7 +114,10 @@ impl AeroelasticModel {
         if vlm {
             let area = model.model().wing_planform().map_or(1.0, |p| p.area);
             let solution = VortexLattice::from_model(model, &VlmOptions::default())
-                .and_then(|l| l.solve(area))
+                .and_then(|l| match cache {
+                    Some(c) => c.solve(l, area),
+                    None => l.solve(area),
+                })
                 .map_err(|e| AeroelasticError::Vlm(e.to_string()))?;
             let factors = strips.vlm_lift_slope_factors(&solution)?;
             strips.set_lift_slope_factors(&factors)?;
@@ -265,7 +291,34 @@ impl AeroelasticModel {
     }
 }
 
+/// Solved vortex lattices keyed by the lattice itself and the reference area (the solution is a
+/// function of those two alone), shared between threads.
+#[derive(Debug, Default)]
+pub struct VlmCache {
+    solved: std::sync::Mutex<Vec<(VortexLattice, f64, VlmSolution)>>,
+}
+
+impl VlmCache {
+    fn solve(&self, lattice: VortexLattice, area: f64) -> Result<VlmSolution, VlmError> {
+        let find = |list: &[(VortexLattice, f64, VlmSolution)]| {
+            list.iter()
+                .find(|(l, a, _)| *l == lattice && a.to_bits() == area.to_bits())
+                .map(|hit| hit.2.clone())
+        };
+        if let Some(hit) = find(&self.solved.lock().unwrap_or_else(|e| e.into_inner())) {
+            return Ok(hit);
+        }
+        let solution = lattice.solve(area)?;
+        let mut list = self.solved.lock().unwrap_or_else(|e| e.into_inner());
+        if find(&list).is_none() {
+            list.push((lattice, area, solution.clone()));
+        }
+        Ok(solution)
+    }
+}
+
 /// Strip loads and lag states at the end of a step.
+#[derive(Clone)]
 struct StripStep {
     nodal: Vec<nalgebra::Vector6<f64>>,
     lag: Vec<f64>,
@@ -284,6 +337,9 @@ pub struct AeroForcing<'a> {
     step: f64,
     /// Set when an evaluation failed (reported by the caller instead of a NaN).
     pub failure: Option<StripError>,
+    /// The state of the last evaluation and its lag states: a step is accepted at the iterate
+    /// evaluated last, so `accept` need not evaluate the strips again.
+    last: Option<(DynamicState, StripStep)>,
 }
 
 impl<'a> AeroForcing<'a> {
@@ -304,6 +360,7 @@ impl<'a> AeroForcing<'a> {
             lag_rate: vec![0.0; n],
             step: 0.0,
             failure: None,
+            last: None,
         }
     }
 
@@ -357,12 +414,31 @@ impl<'a> AeroForcing<'a> {
                 rate[i] = lam * (target - lag[i]);
             }
         }
-        let loads = aero.evaluate(self.mode(), &AeroState { lag: &lag, ..probe })?;
-        Ok(StripStep {
-            nodal: loads.nodal,
-            lag,
-            rate,
-        })
+        let nodal = match self.kinematics {
+            // The linear loads are affine in the lag states: add their columns times the change.
+            Kinematics::Linear => {
+                let mut nodal = inputs.nodal;
+                for (k, block) in aero.linear().blocks().iter().enumerate() {
+                    let m = &block.matrix;
+                    for (j, &node) in block.nodes.iter().enumerate() {
+                        for i in 0..6 {
+                            let row = ROW_LOADS + 6 * j + i;
+                            nodal[node][i] += (0..4)
+                                .map(|w| {
+                                    m[(row, COL_LAG + w)] * (lag[4 * k + w] - self.lag[4 * k + w])
+                                })
+                                .sum::<f64>();
+                        }
+                    }
+                }
+                nodal
+            }
+            Kinematics::Nonlinear => {
+                aero.evaluate(self.mode(), &AeroState { lag: &lag, ..probe })?
+                    .nodal
+            }
+        };
+        Ok(StripStep { nodal, lag, rate })
     }
 
     /// ∂z/∂α_in of Wagner state w of strip k for a step h (1 in steady state, h → ∞).
@@ -387,7 +463,12 @@ impl Forcing for AeroForcing<'_> {
     ) -> ExternalLoads {
         self.step = c.step;
         let mut case = self.system.gravity();
-        match self.evaluate_step(state, c.step) {
+        let evaluated = self.evaluate_step(state, c.step);
+        self.last = evaluated
+            .as_ref()
+            .ok()
+            .map(|step| (state.clone(), step.clone()));
+        match evaluated {
             Ok(StripStep { nodal, .. }) => {
                 case.dead = nodal
                     .iter()
@@ -422,7 +503,11 @@ impl Forcing for AeroForcing<'_> {
     }
 
     fn accept(&mut self, state: &DynamicState) {
-        match self.evaluate_step(state, self.step) {
+        let evaluated = match self.last.take() {
+            Some((last, step)) if same_state(&last, state) => Ok(step),
+            _ => self.evaluate_step(state, self.step),
+        };
+        match evaluated {
             Ok(StripStep { lag, rate, .. }) => {
                 self.lag = lag;
                 self.lag_rate = rate;
@@ -432,6 +517,15 @@ impl Forcing for AeroForcing<'_> {
             Err(e) => self.failure = Some(e),
         }
     }
+}
+
+/// Whether two states are the same instant and motion (exact comparison).
+fn same_state(a: &DynamicState, b: &DynamicState) -> bool {
+    a.time == b.time
+        && a.velocity == b.velocity
+        && a.acceleration == b.acceleration
+        && a.rotations == b.rotations
+        && a.configuration == b.configuration
 }
 
 /// A dynamic state at rest in a configuration (rotations additive for linear kinematics).

@@ -9,7 +9,8 @@ mod request;
 mod trim;
 
 pub use aeroelastic::{
-    AeroForcing, AeroelasticError, AeroelasticModel, FlightPoint, STANDARD_GRAVITY, state_at_rest,
+    AeroForcing, AeroelasticError, AeroelasticModel, FlightPoint, STANDARD_GRAVITY, VlmCache,
+    state_at_rest,
 };
 pub use flutter::{
     FlutterError, FlutterOptions, Instability, NonlinearFlutterOptions, NonlinearFlutterPoint,

@@ -9,8 +9,8 @@ use serde::Serialize;
 
 use super::local_pool::run_parallel;
 use crate::analysis::{
-    AeroelasticModel, FlightPoint, GustRunOptions, STANDARD_GRAVITY, TrimOptions, gust_response,
-    trim,
+    AeroelasticModel, FlightPoint, GustRunOptions, STANDARD_GRAVITY, TrimOptions, VlmCache,
+    gust_response, trim,
 };
 use crate::structure::Kinematics;
 use crate::study::{PeakPair, PeaksError, StudyPlan, StudyResults, evaluate};
@@ -72,10 +72,12 @@ pub fn run_study(plan: &StudyPlan, threads: usize, progress: impl FnMut(usize, u
             )
         })
         .unwrap_or_else(|| "wing_root_right".into());
+    // Design points that move no lifting surface share one vortex-lattice solution.
+    let vlm = VlmCache::default();
     let outcomes = run_parallel(
         &tasks,
         threads,
-        |&dp| run_design_point(plan, dp, &station_name),
+        |&dp| run_design_point(plan, dp, &station_name, &vlm),
         progress,
     );
     let mut peaks = BTreeMap::new();
@@ -116,6 +118,7 @@ fn run_design_point(
     plan: &StudyPlan,
     dp: usize,
     station: &str,
+    vlm: &VlmCache,
 ) -> Vec<(usize, Result<PeakPair, String>)> {
     let mine: Vec<usize> = (0..plan.analyses.len())
         .filter(|&a| plan.analyses[a].design_point == dp)
@@ -137,7 +140,13 @@ fn run_design_point(
         load_factor: f.load_factor,
         gravity: STANDARD_GRAVITY,
     };
-    let system = match AeroelasticModel::new(&model, flight, o.damping_ratio, o.vlm_correction) {
+    let system = match AeroelasticModel::with_vlm_cache(
+        &model,
+        flight,
+        o.damping_ratio,
+        o.vlm_correction,
+        vlm,
+    ) {
         Ok(s) => s,
         Err(e) => return fail_all(format!("aeroelastic model: {e}")),
     };

@@ -26,8 +26,8 @@ pub struct ModalDamping {
     factors: Vec<(usize, Vec<[f64; 6]>)>,
     /// Rank of M (length of w).
     rank: usize,
-    /// G = Ψ·diag(2ζω)·Ψᵀ, column-major r × r.
-    core: Vec<f64>,
+    /// G = Ψ·diag(2ζω)·Ψᵀ (symmetrised), r × r.
+    core: Mat<f64>,
     /// Remove the rigid-body part of the velocity first (free models).
     free: bool,
     /// 6×6 mass blocks of the independent nodes (the reduced M is block diagonal).
@@ -77,10 +77,7 @@ impl ModalDamping {
             }
         }
         let g = &psi * psi.transpose();
-        let core = (0..rank)
-            .flat_map(|j| (0..rank).map(move |i| (i, j)))
-            .map(|(i, j)| 0.5 * (g[(i, j)] + g[(j, i)]))
-            .collect();
+        let core = Mat::from_fn(rank, rank, |i, j| 0.5 * (g[(i, j)] + g[(j, i)]));
         ModalDamping {
             n,
             coefficients,
@@ -109,26 +106,27 @@ impl ModalDamping {
         } else {
             v
         };
-        let mut w = vec![0.0; self.rank];
+        let mut w = Mat::<f64>::zeros(self.rank, 1);
         for (b, (first, rows)) in self.factors.iter().enumerate() {
             let vb = &v_el[6 * b..6 * b + 6];
             for (i, row) in rows.iter().enumerate() {
-                w[first + i] = (0..6).map(|k| row[k] * vb[k]).sum();
+                w[(first + i, 0)] = (0..6).map(|k| row[k] * vb[k]).sum();
             }
         }
-        let mut u = vec![0.0; self.rank];
-        if self.rank > 0 {
-            for (col, wj) in self.core.chunks_exact(self.rank).zip(&w) {
-                for (ui, g) in u.iter_mut().zip(col) {
-                    *ui += g * wj;
-                }
-            }
-        }
+        let mut u = Mat::<f64>::zeros(self.rank, 1);
+        faer::linalg::matmul::matmul(
+            u.as_mut(),
+            faer::Accum::Replace,
+            self.core.as_ref(),
+            w.as_ref(),
+            1.0,
+            faer::Par::Seq,
+        );
         let mut out = vec![0.0; self.n];
         for (b, (first, rows)) in self.factors.iter().enumerate() {
             for (i, row) in rows.iter().enumerate() {
                 for k in 0..6 {
-                    out[6 * b + k] += row[k] * u[first + i];
+                    out[6 * b + k] += row[k] * u[(first + i, 0)];
                 }
             }
         }
@@ -146,11 +144,10 @@ impl ModalDamping {
         // T = G·L (r × n), then C = Lᵀ·T.
         let mut t = vec![0.0; r * n];
         for (j, &(b, row)) in rows.iter().enumerate() {
-            let col = &self.core[j * r..(j + 1) * r];
             for k in 0..6 {
                 let dst = &mut t[(6 * b + k) * r..(6 * b + k + 1) * r];
-                for (d, g) in dst.iter_mut().zip(col) {
-                    *d += g * row[k];
+                for (i, d) in dst.iter_mut().enumerate() {
+                    *d += self.core[(i, j)] * row[k];
                 }
             }
         }

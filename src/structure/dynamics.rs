@@ -12,6 +12,7 @@ use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 use super::configuration::Configuration;
 use super::damping::ModalDamping;
 use super::inertia::{nonlinear_inertia, solve_massive};
+use super::iteration_matrix::IterationFactor;
 use super::nonlinear::{FailureReason, LoadCase, NonlinearError, NonlinearStructure};
 use super::rigid_body::NodeBody;
 use super::rotation::{exp_map, log_map, orthonormalize, tangent_inverse};
@@ -52,7 +53,7 @@ pub struct TransientSolver<'a> {
     /// Steps since the iteration matrix was last factorised.
     factor_age: std::cell::Cell<usize>,
     /// The current factorisation of the iteration matrix (modified Newton).
-    factor: std::cell::RefCell<Option<faer::sparse::linalg::solvers::Lu<usize, f64>>>,
+    factor: std::cell::RefCell<Option<IterationFactor>>,
     damping: Option<&'a ModalDamping>,
     bodies: Vec<NodeBody>,
     options: TransientOptions,
@@ -355,10 +356,14 @@ impl<'a> TransientSolver<'a> {
             if refactor {
                 self.factor_age.set(0);
                 let values = tangent.ok_or_else(|| fail(FailureReason::SingularTangent))?;
-                let lu = self
-                    .structure
-                    .factorize(values)
-                    .ok_or_else(|| fail(FailureReason::SingularTangent))?;
+                let lu = match (o.kinematics, self.damping) {
+                    // Constant matrix, factorised once per run: the damping enters exactly.
+                    (Kinematics::Linear, Some(d)) => {
+                        IterationFactor::with_damping(self.structure, values, d, gamma_p)
+                    }
+                    _ => IterationFactor::sparse(self.structure, values),
+                }
+                .ok_or_else(|| fail(FailureReason::SingularTangent))?;
                 *self.factor.borrow_mut() = Some(lu);
             }
             let guard = self.factor.borrow();
@@ -366,26 +371,29 @@ impl<'a> TransientSolver<'a> {
                 .as_ref()
                 .ok_or_else(|| fail(FailureReason::SingularTangent))?;
             let neg: Vec<f64> = r.iter().map(|x| -x).collect();
-            let delta = NonlinearStructure::solve(lu, &neg)
+            let delta = lu
+                .solve(&neg)
                 .ok_or_else(|| fail(FailureReason::SingularTangent))?;
             drop(guard);
-            self.correct(state, &delta, &mut next, &mut theta);
-            if !next.configuration.is_finite() {
-                return Err(fail(FailureReason::NotFinite));
-            }
             let dn = delta.iter().map(|x| x * x).sum::<f64>().sqrt();
             let tn = theta.iter().map(|x| x * x).sum::<f64>().sqrt();
-            let report = StepReport {
-                iterations: it,
-                residual_norm: norm,
-            };
+            // Converged at this iterate: its residual is small and so is the correction it
+            // asks for. The iterate itself is accepted — the state whose residual was checked
+            // and whose loads the forcing evaluated last.
             if norm <= (o.force_tolerance * scale).max(floor)
                 && dn <= o.displacement_tolerance * (1.0 + tn)
             {
-                self.kinematic_update(state, &theta, &mut next, beta_p, gamma_p);
                 forcing.accept(&next);
                 self.factor_age.set(self.factor_age.get() + 1);
+                let report = StepReport {
+                    iterations: it,
+                    residual_norm: norm,
+                };
                 return Ok((next, report));
+            }
+            self.correct(state, &delta, &mut next, &mut theta);
+            if !next.configuration.is_finite() {
+                return Err(fail(FailureReason::NotFinite));
             }
         }
         Err(fail(FailureReason::MaxIterations))

@@ -10,6 +10,7 @@ mod damping;
 mod dynamics;
 mod frame;
 mod inertia;
+mod iteration_matrix;
 mod modal_model;
 mod mode_shape;
 mod modes;
