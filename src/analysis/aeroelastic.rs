@@ -421,9 +421,9 @@ impl<'a> AeroForcing<'a> {
                 for (k, block) in aero.linear().blocks().iter().enumerate() {
                     let m = &block.matrix;
                     for (j, &node) in block.nodes.iter().enumerate() {
-                        for i in 0..6 {
+                        for (i, f) in nodal[node].iter_mut().enumerate() {
                             let row = ROW_LOADS + 6 * j + i;
-                            nodal[node][i] += (0..4)
+                            *f += (0..4)
                                 .map(|w| {
                                     m[(row, COL_LAG + w)] * (lag[4 * k + w] - self.lag[4 * k + w])
                                 })

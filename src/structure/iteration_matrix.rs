@@ -15,7 +15,7 @@ use super::nonlinear::NonlinearStructure;
 /// A factorised iteration matrix.
 pub enum IterationFactor {
     /// Sparse LU of the tangent (symbolic analysis shared with the structure).
-    Sparse(Lu<usize, f64>),
+    Sparse(Box<Lu<usize, f64>>),
     /// Explicit inverse of the tangent plus γ′·C (from its dense LU): one matrix-vector
     /// product per solve, as the matrix is factorised once and solved with at every iteration.
     Dense(Mat<f64>),
@@ -24,7 +24,9 @@ pub enum IterationFactor {
 impl IterationFactor {
     /// Sparse LU of the tangent values of the structure's pattern.
     pub fn sparse(structure: &NonlinearStructure, values: Vec<f64>) -> Option<Self> {
-        structure.factorize(values).map(IterationFactor::Sparse)
+        structure
+            .factorize(values)
+            .map(|lu| IterationFactor::Sparse(Box::new(lu)))
     }
 
     /// Dense LU of the tangent values plus `gamma_p`·C (the exact iteration matrix of a damped
