@@ -135,10 +135,10 @@ async fn analysis_view(store: &Store, tenant: &str, id: &str) -> ApiResult<Value
         "request": serde_json::from_str::<Value>(&a.request).unwrap_or(Value::Null),
         "runs": a.runs.iter().map(run_view).collect::<Vec<_>>(),
     });
-    if let [l, n] = a.runs.as_slice() {
-        if let (Some(lr), Some(nr)) = (&l.result, &n.result) {
-            v["nonlinear_increment"] = increment(lr, nr);
-        }
+    if let [l, n] = a.runs.as_slice()
+        && let (Some(lr), Some(nr)) = (&l.result, &n.result)
+    {
+        v["nonlinear_increment"] = increment(lr, nr);
     }
     Ok(v)
 }

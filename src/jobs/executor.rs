@@ -51,12 +51,12 @@ impl DesignPointCache {
             Ok(s) => s,
             Err(poisoned) => poisoned.into_inner(),
         };
-        if let Some(i) = slots.iter().position(|(k, _)| k == key) {
-            if let Some(entry) = slots.remove(i) {
-                let slot = entry.1.clone();
-                slots.push_back(entry);
-                return slot;
-            }
+        if let Some(i) = slots.iter().position(|(k, _)| k == key)
+            && let Some(entry) = slots.remove(i)
+        {
+            let slot = entry.1.clone();
+            slots.push_back(entry);
+            return slot;
         }
         let slot: Slot = Arc::new(OnceLock::new());
         slots.push_back((key.to_string(), slot.clone()));

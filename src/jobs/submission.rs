@@ -163,7 +163,8 @@ fn check_steps(
     limits: &SubmissionLimits,
 ) -> Result<(), SubmissionError> {
     let steps = (spec_duration / step).ceil();
-    if !(steps <= limits.max_steps as f64) {
+    // NaN (from a NaN duration) fails the comparison too.
+    if steps.is_nan() || steps > limits.max_steps as f64 {
         return Err(SubmissionError::TooLarge {
             path: "$.options.duration".into(),
             limit: limits.max_steps,

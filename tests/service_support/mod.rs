@@ -431,10 +431,10 @@ pub fn first_event(base: &str, path: &str) -> String {
         }
         got.extend_from_slice(&buf[..n]);
         let text = String::from_utf8_lossy(&got);
-        if let Some(i) = text.find("event:") {
-            if text[i..].contains("\n\n") {
-                break;
-            }
+        if let Some(i) = text.find("event:")
+            && text[i..].contains("\n\n")
+        {
+            break;
         }
     }
     String::from_utf8_lossy(&got).into_owned()
