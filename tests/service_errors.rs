@@ -255,6 +255,11 @@ fn bad_input(database_url: &str) {
     assert_eq!(api.ok("/v1/studies?status=cancelled")["total"], 1);
     assert_eq!(api.ok("/v1/studies?status=running")["total"], 0);
     assert_eq!(api.ok("/v1/runs?status=cancelled")["total"], 12);
+    // Submitting the cancelled study again queues its runs again.
+    let (s, again) = api.post("/v1/studies", &small);
+    assert_eq!(s, 202, "{again}");
+    assert_eq!(again["progress"]["queued"], 12, "{again}");
+    assert_eq!(api.ok("/v1/runs?status=cancelled")["total"], 0);
 
     for a in [&api, &anonymous, &intruder, &forged] {
         a.check_conformance();

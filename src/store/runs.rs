@@ -135,6 +135,20 @@ pub(super) async fn enqueue(
     .await?
     .rows_affected()
         == 1;
+    if !created {
+        // A run cancelled with its study, or abandoned by dying workers, is wanted again;
+        // a run that failed in the solver would fail again and keeps its stated reason.
+        sqlx::query(
+            "UPDATE runs SET status = 'queued', attempts = 0, error = NULL, finished_at = NULL, \
+             lease_owner = NULL, lease_token = NULL, lease_expires_at = NULL \
+             WHERE tenant_id = $1 AND run_key = $2 \
+             AND (status = 'cancelled' OR (status = 'failed' AND error LIKE 'abandoned:%'))",
+        )
+        .bind(tenant)
+        .bind(&run.key)
+        .execute(&mut *conn)
+        .await?;
+    }
     let id: i64 = sqlx::query("SELECT id FROM runs WHERE tenant_id = $1 AND run_key = $2")
         .bind(tenant)
         .bind(&run.key)
