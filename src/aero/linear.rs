@@ -205,7 +205,7 @@ impl LinearAero {
         d
     }
 
-    /// The linear-mode loads of a checked state.
+    /// The linear-mode loads of a checked state: per strip out = reference + B·y.
     pub(crate) fn evaluate(&self, strips: &AeroStrips, state: &AeroState) -> AeroLoads {
         let n = self.blocks.len();
         let mut out = AeroLoads {
@@ -215,27 +215,8 @@ impl LinearAero {
         };
         let jig = strips.jig_positions();
         for (k, (b, s)) in self.blocks.iter().zip(strips.strips()).enumerate() {
-            let inputs = strip_inputs(s, k, state);
-            let mut y = SVector::<f64, COLS>::zeros();
-            for (j, &node) in b.nodes.iter().enumerate() {
-                let m = &state.nodes[node];
-                let a = state.accelerations.map(|a| a[node]).unwrap_or_default();
-                let blocks = [
-                    (COL_DISPLACEMENT, m.x - jig[node], log_so3(&m.r)),
-                    (COL_VELOCITY, m.v, m.omega),
-                    (COL_ACCELERATION, a.linear, a.angular),
-                ];
-                for (col, lin, ang) in blocks {
-                    y.fixed_rows_mut::<3>(col + 6 * j).copy_from(&lin);
-                    y.fixed_rows_mut::<3>(col + 6 * j + 3).copy_from(&ang);
-                }
-            }
-            for i in 0..4 {
-                y[COL_LAG + i] = inputs.lag[i] - b.reference_lag[i];
-            }
-            y.fixed_rows_mut::<3>(COL_GUST).copy_from(&inputs.gust);
-            y[COL_CONTROL] = inputs.control - b.reference_control;
-            let o = b.reference + b.matrix * y;
+            let y = block_inputs(b, s, k, jig, state);
+            let o = b.reference + &b.matrix * y;
             for (j, &node) in b.nodes.iter().enumerate() {
                 out.nodal[node] += o.fixed_rows::<6>(ROW_LOADS + 6 * j);
             }
@@ -256,6 +237,53 @@ impl LinearAero {
         }
         out
     }
+
+    /// Only the rows α_in and α_g of [`LinearAero::evaluate`] (the targets of the lag states),
+    /// per strip, of a checked state.
+    pub(crate) fn lag_targets(&self, strips: &AeroStrips, state: &AeroState) -> Vec<[f64; 2]> {
+        let jig = strips.jig_positions();
+        self.blocks
+            .iter()
+            .zip(strips.strips())
+            .enumerate()
+            .map(|(k, (b, s))| {
+                let y = block_inputs(b, s, k, jig, state);
+                [ROW_INCIDENCE, ROW_GUST_ANGLE]
+                    .map(|row| b.reference[row] + b.matrix.row(row).dot(&y.transpose()))
+            })
+            .collect()
+    }
+}
+
+/// The input vector y of strip `k` (layout in the module documentation).
+fn block_inputs(
+    b: &StripBlock,
+    s: &AeroStrip,
+    k: usize,
+    jig: &[V3],
+    state: &AeroState,
+) -> SVector<f64, COLS> {
+    let inputs = strip_inputs(s, k, state);
+    let mut y = SVector::<f64, COLS>::zeros();
+    for (j, &node) in b.nodes.iter().enumerate() {
+        let m = &state.nodes[node];
+        let a = state.accelerations.map(|a| a[node]).unwrap_or_default();
+        let blocks = [
+            (COL_DISPLACEMENT, m.x - jig[node], log_so3(&m.r)),
+            (COL_VELOCITY, m.v, m.omega),
+            (COL_ACCELERATION, a.linear, a.angular),
+        ];
+        for (col, lin, ang) in blocks {
+            y.fixed_rows_mut::<3>(col + 6 * j).copy_from(&lin);
+            y.fixed_rows_mut::<3>(col + 6 * j + 3).copy_from(&ang);
+        }
+    }
+    for i in 0..4 {
+        y[COL_LAG + i] = inputs.lag[i] - b.reference_lag[i];
+    }
+    y.fixed_rows_mut::<3>(COL_GUST).copy_from(&inputs.gust);
+    y[COL_CONTROL] = inputs.control - b.reference_control;
+    y
 }
 
 fn skew(v: &V3) -> Matrix3<f64> {

@@ -247,6 +247,13 @@ impl StripAero {
         self.linear.reference_lag_states()
     }
 
+    /// Linear mode only: per strip the targets of its lag states, [α_in, α_g], as
+    /// [`StripAero::evaluate`] would give them (two rows of each strip block instead of all).
+    pub fn linear_lag_targets(&self, state: &AeroState) -> Result<Vec<[f64; 2]>, StripError> {
+        self.check(state)?;
+        Ok(self.linear.lag_targets(&self.strips, state))
+    }
+
     /// Strip loads as nodal 6-vectors and the lag-state rates.
     pub fn evaluate(&self, mode: Kinematics, state: &AeroState) -> Result<AeroLoads, StripError> {
         self.check(state)?;

@@ -221,7 +221,13 @@ impl AeroelasticModel {
                             omega: w,
                         },
                         NodeAcceleration {
-                            linear: ma.linear + ma.angular.cross(&d) + w.cross(&w.cross(&d)),
+                            // Linear kinematics: first order, without the centripetal term.
+                            linear: match kinematics {
+                                Kinematics::Nonlinear => {
+                                    ma.linear + ma.angular.cross(&d) + w.cross(&w.cross(&d))
+                                }
+                                Kinematics::Linear => ma.linear + ma.angular.cross(&d),
+                            },
                             angular: ma.angular,
                         },
                     )
@@ -382,14 +388,68 @@ impl<'a> AeroForcing<'a> {
         beta * airspeed / b
     }
 
+    /// The lag states at the end of a step of size h and their rates, from each strip's
+    /// targets [α_in, α_g] and airspeed at the end of the step (trapezoidal rule).
+    fn advance_lags(
+        &self,
+        targets: impl Iterator<Item = ([f64; 2], f64)>,
+        h: f64,
+    ) -> (Vec<f64>, Vec<f64>) {
+        let mut lag = self.lag.clone();
+        let mut rate = vec![0.0; lag.len()];
+        for (k, ([incidence, gust_angle], airspeed)) in targets.enumerate() {
+            for w in 0..4 {
+                let target = if w < 2 { incidence } else { gust_angle };
+                let lam = self.rate_constant(k, w, airspeed);
+                let i = 4 * k + w;
+                lag[i] = (self.lag[i] + 0.5 * h * self.lag_rate[i] + 0.5 * h * lam * target)
+                    / (1.0 + 0.5 * h * lam);
+                rate[i] = lam * (target - lag[i]);
+            }
+        }
+        (lag, rate)
+    }
+
+    /// Gust velocities at the strips' leading edges (jig positions in linear runs).
+    fn gust_velocities(
+        &self,
+        motions: &[NodeMotion],
+        time: f64,
+    ) -> Result<Vec<Vector3<f64>>, StripError> {
+        let aero = &self.system.aero;
+        match &self.gust {
+            Some(g) => aero.gust_at_leading_edges(self.mode(), motions, g, time),
+            None => Ok(vec![Vector3::zeros(); aero.strips().len()]),
+        }
+    }
+
+    /// Linear runs: the lag states and rates at the end of the step from the lag-target rows of
+    /// the strip blocks alone (no loads), for a state accepted without being evaluated.
+    fn linear_lags(
+        &self,
+        state: &DynamicState,
+        h: f64,
+    ) -> Result<(Vec<f64>, Vec<f64>), StripError> {
+        let aero = &self.system.aero;
+        let (motions, accelerations) = self.system.node_motions(state, self.kinematics);
+        let gust = self.gust_velocities(&motions, state.time)?;
+        let probe = AeroState {
+            nodes: &motions,
+            accelerations: Some(&accelerations),
+            lag: &self.lag,
+            gust: &gust,
+            controls: &self.controls,
+        };
+        let targets = aero.linear_lag_targets(&probe)?;
+        let speeds = aero.linear().blocks().iter().map(|b| b.reference_airspeed);
+        Ok(self.advance_lags(targets.into_iter().zip(speeds), h))
+    }
+
     /// Nodal strip loads, the lag states at the end of a step of size h, and their rates.
     fn evaluate_step(&self, state: &DynamicState, h: f64) -> Result<StripStep, StripError> {
         let aero = &self.system.aero;
         let (motions, accelerations) = self.system.node_motions(state, self.kinematics);
-        let gust = match &self.gust {
-            Some(g) => aero.gust_at_leading_edges(self.mode(), &motions, g, state.time)?,
-            None => vec![Vector3::zeros(); aero.strips().len()],
-        };
+        let gust = self.gust_velocities(&motions, state.time)?;
         let probe = AeroState {
             nodes: &motions,
             accelerations: Some(&accelerations),
@@ -398,22 +458,11 @@ impl<'a> AeroForcing<'a> {
             controls: &self.controls,
         };
         let inputs = aero.evaluate(self.mode(), &probe)?;
-        let mut lag = self.lag.clone();
-        let mut rate = vec![0.0; lag.len()];
-        for (k, strip) in inputs.strips.iter().enumerate() {
-            for w in 0..4 {
-                let target = if w < 2 {
-                    strip.incidence
-                } else {
-                    strip.gust_angle
-                };
-                let lam = self.rate_constant(k, w, strip.airspeed);
-                let i = 4 * k + w;
-                lag[i] = (self.lag[i] + 0.5 * h * self.lag_rate[i] + 0.5 * h * lam * target)
-                    / (1.0 + 0.5 * h * lam);
-                rate[i] = lam * (target - lag[i]);
-            }
-        }
+        let targets = inputs
+            .strips
+            .iter()
+            .map(|s| ([s.incidence, s.gust_angle], s.airspeed));
+        let (lag, rate) = self.advance_lags(targets, h);
         let nodal = match self.kinematics {
             // The linear loads are affine in the lag states: add their columns times the change.
             Kinematics::Linear => {
@@ -502,13 +551,23 @@ impl Forcing for AeroForcing<'_> {
         }
     }
 
+    /// Linear runs: the strip blocks are affine in the motion (gust sampled at the jig, no
+    /// centripetal term), the lag states affine in α_in, and `aero_tangent` their derivative.
+    fn affine(&self) -> bool {
+        self.kinematics == Kinematics::Linear
+    }
+
     fn accept(&mut self, state: &DynamicState) {
         let evaluated = match self.last.take() {
-            Some((last, step)) if same_state(&last, state) => Ok(step),
-            _ => self.evaluate_step(state, self.step),
+            Some((last, step)) if same_state(&last, state) => Ok((step.lag, step.rate)),
+            // An exact linear correction accepted unevaluated: its loads are not needed.
+            _ if self.kinematics == Kinematics::Linear => self.linear_lags(state, self.step),
+            _ => self
+                .evaluate_step(state, self.step)
+                .map(|step| (step.lag, step.rate)),
         };
         match evaluated {
-            Ok(StripStep { lag, rate, .. }) => {
+            Ok((lag, rate)) => {
                 self.lag = lag;
                 self.lag_rate = rate;
                 // A failure of a rejected first attempt of this step does not count.

@@ -255,7 +255,10 @@ pub fn gust_response(
             });
         }
         iterations += report.iterations;
-        worst = worst.max(report.residual_norm);
+        // Steps accepted by an exact linear correction report NaN (not evaluated).
+        if !report.residual_norm.is_nan() {
+            worst = worst.max(report.residual_norm);
+        }
         state = next;
         times.push(state.time);
         record(&mut histories, &state);

@@ -25,6 +25,10 @@ use super::transient::{
 /// this many steps old (and on every iteration after the fourth of a step).
 const REFACTOR_STEPS: usize = 4;
 
+/// Linear runs with affine forcing accept one exact correction per step without evaluating the
+/// corrected state, and evaluate it (the residual check) on every this many steps.
+const LINEAR_CHECK_STEPS: usize = 16;
+
 /// How the first iterate of a step is guessed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Predictor {
@@ -54,6 +58,8 @@ pub struct TransientSolver<'a> {
     factor_age: std::cell::Cell<usize>,
     /// The current factorisation of the iteration matrix (modified Newton).
     factor: std::cell::RefCell<Option<IterationFactor>>,
+    /// Steps taken (the residual-check cadence of exact linear corrections).
+    steps_taken: std::cell::Cell<usize>,
     damping: Option<&'a ModalDamping>,
     bodies: Vec<NodeBody>,
     options: TransientOptions,
@@ -71,6 +77,7 @@ impl<'a> TransientSolver<'a> {
             linear_floor: linear_floor(structure),
             factor: std::cell::RefCell::new(None),
             factor_age: std::cell::Cell::new(0),
+            steps_taken: std::cell::Cell::new(0),
             damping,
             bodies: structure.linear.independent_bodies(),
             options,
@@ -323,6 +330,14 @@ impl<'a> TransientSolver<'a> {
         next.time = state.time + h;
         self.place(state, &theta, &mut next);
         let mut theta = theta;
+        // Linear kinematics with affine loads: the residual is affine in Θ and the iteration
+        // matrix is its exact Jacobian, so r(Θ₀ + δ) = r(Θ₀) + S·δ = 0 up to round-off and the
+        // first correction is accepted unevaluated, except on checked steps.
+        let taken = self.steps_taken.get();
+        self.steps_taken.set(taken + 1);
+        let exact_correction = o.kinematics == Kinematics::Linear
+            && forcing.affine()
+            && taken % LINEAR_CHECK_STEPS != 0;
         for it in 1..=o.max_iterations {
             self.kinematic_update(state, &theta, &mut next, beta_p, gamma_p);
             let lambdas = self.rotation_jacobians(state, &theta);
@@ -394,6 +409,16 @@ impl<'a> TransientSolver<'a> {
             self.correct(state, &delta, &mut next, &mut theta);
             if !next.configuration.is_finite() {
                 return Err(fail(FailureReason::NotFinite));
+            }
+            if exact_correction && it == 1 {
+                self.kinematic_update(state, &theta, &mut next, beta_p, gamma_p);
+                forcing.accept(&next);
+                self.factor_age.set(self.factor_age.get() + 1);
+                let report = StepReport {
+                    iterations: it,
+                    residual_norm: f64::NAN,
+                };
+                return Ok((next, report));
             }
         }
         Err(fail(FailureReason::MaxIterations))

@@ -84,6 +84,8 @@ pub struct DynamicState {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StepReport {
     pub iterations: usize,
+    /// ‖r‖ at the accepted iterate; NaN when the step was accepted without evaluating it (an
+    /// exact linear correction, see [`Forcing::affine`]).
     pub residual_norm: f64,
 }
 
@@ -118,6 +120,14 @@ pub trait Forcing {
         c: IterationCoefficients,
     ) -> ExternalLoads;
     fn accept(&mut self, _state: &DynamicState) {}
+    /// Whether the loads are affine in the motion (positions, rotations, velocities and
+    /// accelerations) with the load tangent as their exact derivative. With linear kinematics the
+    /// residual is then affine in Θ with the iteration matrix as its Jacobian, so one Newton
+    /// correction solves a step up to round-off and the corrected state may be accepted without
+    /// evaluating it again (`accept` is then called on a state `loads` has not seen).
+    fn affine(&self) -> bool {
+        false
+    }
 }
 
 /// A load case scaled by an amplitude that varies in time.
@@ -138,5 +148,10 @@ impl Forcing for LoadHistory<'_> {
             lambda: (self.amplitude)(state.time),
             tangent: Vec::new(),
         }
+    }
+
+    /// The loads do not depend on the motion at all.
+    fn affine(&self) -> bool {
+        true
     }
 }
