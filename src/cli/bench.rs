@@ -33,6 +33,15 @@ pub struct BenchArgs {
     /// Time steps per measurement.
     #[arg(long, default_value_t = 200)]
     steps: usize,
+    /// Gust benchmark: run only this kinematics (both by default).
+    #[arg(long, value_enum)]
+    kinematics: Option<GustKinematics>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum GustKinematics {
+    Linear,
+    Nonlinear,
 }
 
 #[derive(Debug, Serialize)]
@@ -51,7 +60,7 @@ struct StructureRow {
 pub fn run(args: &BenchArgs) -> Result<ExitCode, CliError> {
     match args.benchmark {
         Benchmark::Structure => structure(args),
-        Benchmark::Gust => gust(),
+        Benchmark::Gust => gust(args.kinematics),
     }
 }
 
@@ -65,7 +74,7 @@ struct GustRow {
     peak_root_bending_moment: f64,
 }
 
-fn gust() -> Result<ExitCode, CliError> {
+fn gust(only: Option<GustKinematics>) -> Result<ExitCode, CliError> {
     use flexloads::aero::{GustDirection, GustEncounter, GustProfile, GustSign};
     use flexloads::analysis::{
         AeroelasticModel, FlightPoint, GustRunOptions, TrimOptions, gust_response, trim,
@@ -92,6 +101,14 @@ fn gust() -> Result<ExitCode, CliError> {
     };
     let mut rows = Vec::new();
     for kinematics in [Kinematics::Linear, Kinematics::Nonlinear] {
+        let wanted = match only {
+            None => true,
+            Some(GustKinematics::Linear) => kinematics == Kinematics::Linear,
+            Some(GustKinematics::Nonlinear) => kinematics == Kinematics::Nonlinear,
+        };
+        if !wanted {
+            continue;
+        }
         let start = Instant::now();
         let t = trim(&system, kinematics, &TrimOptions::default()).map_err(|e| bench(&e))?;
         let trim_s = start.elapsed().as_secs_f64();

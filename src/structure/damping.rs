@@ -16,16 +16,96 @@ use super::modes::NormalModes;
 /// Eigenvalues of a node's mass block below this fraction of its largest are massless.
 const MASSLESS_FRACTION: f64 = 1e-13;
 
+/// The factor L of the block-diagonal reduced mass, M = Lᵀ·L (r × n, r = rank M): per
+/// independent node block the rows √λ·vᵀ of its eigen-decomposition, massless directions dropped.
+#[derive(Debug, Clone)]
+pub struct MassFactor {
+    n: usize,
+    /// Per independent node block: its rows of L (6 values each) and their first row in w = L·v.
+    factors: Vec<(usize, Vec<[f64; 6]>)>,
+    /// Rank of M (length of w).
+    rank: usize,
+}
+
+impl MassFactor {
+    fn new(blocks: &[Matrix6<f64>]) -> Self {
+        let mut factors = Vec::with_capacity(blocks.len());
+        let mut rank = 0;
+        for m in blocks {
+            let e = m.symmetric_eigen();
+            let max = e.eigenvalues.amax();
+            let mut order: Vec<usize> = (0..6)
+                .filter(|&i| max > 0.0 && e.eigenvalues[i] > MASSLESS_FRACTION * max)
+                .collect();
+            order.sort_unstable();
+            let rows: Vec<[f64; 6]> = order
+                .iter()
+                .map(|&i| {
+                    let scale = e.eigenvalues[i].sqrt();
+                    std::array::from_fn(|k| scale * e.eigenvectors[(k, i)])
+                })
+                .collect();
+            factors.push((rank, rows));
+            rank += factors.last().map_or(0, |f| f.1.len());
+        }
+        MassFactor {
+            n: 6 * blocks.len(),
+            factors,
+            rank,
+        }
+    }
+
+    /// r = rank M.
+    pub fn rank(&self) -> usize {
+        self.rank
+    }
+
+    /// w = L·v.
+    pub fn apply(&self, v: &[f64]) -> Vec<f64> {
+        let mut w = vec![0.0; self.rank];
+        for (b, (first, rows)) in self.factors.iter().enumerate() {
+            let vb = &v[6 * b..6 * b + 6];
+            for (i, row) in rows.iter().enumerate() {
+                w[first + i] = (0..6).map(|k| row[k] * vb[k]).sum();
+            }
+        }
+        w
+    }
+
+    /// out += scale·Lᵀ·u.
+    pub fn add_transpose(&self, u: &[f64], scale: f64, out: &mut [f64]) {
+        for (b, (first, rows)) in self.factors.iter().enumerate() {
+            for (i, row) in rows.iter().enumerate() {
+                let value = scale * u[first + i];
+                for k in 0..6 {
+                    out[6 * b + k] += row[k] * value;
+                }
+            }
+        }
+    }
+
+    /// Lᵀ as a dense n × r matrix.
+    pub fn transpose_dense(&self) -> Mat<f64> {
+        let mut lt = Mat::<f64>::zeros(self.n, self.rank);
+        for (b, (first, rows)) in self.factors.iter().enumerate() {
+            for (i, row) in rows.iter().enumerate() {
+                for k in 0..6 {
+                    lt[(6 * b + k, first + i)] = row[k];
+                }
+            }
+        }
+        lt
+    }
+}
+
 /// Low-rank modal damping operator.
 #[derive(Debug, Clone)]
 pub struct ModalDamping {
     n: usize,
     /// 2ζᵢωᵢ of each damped mode.
     coefficients: Vec<f64>,
-    /// Per independent node block: its rows of L (6 values each) and their first row in w = L·v.
-    factors: Vec<(usize, Vec<[f64; 6]>)>,
-    /// Rank of M (length of w).
-    rank: usize,
+    /// M = LᵀL.
+    mass: MassFactor,
     /// G = Ψ·diag(2ζω)·Ψᵀ (symmetrised), r × r.
     core: Mat<f64>,
     /// Remove the rigid-body part of the velocity first (free models).
@@ -44,36 +124,15 @@ impl ModalDamping {
             .map(|&i| 2.0 * ratio * modes.omega[i])
             .collect();
         let blocks: Vec<Matrix6<f64>> = mass_blocks(s);
-        let mut factors = Vec::with_capacity(blocks.len());
-        let mut rank = 0;
-        for m in &blocks {
-            let e = m.symmetric_eigen();
-            let max = e.eigenvalues.amax();
-            let mut order: Vec<usize> = (0..6)
-                .filter(|&i| max > 0.0 && e.eigenvalues[i] > MASSLESS_FRACTION * max)
-                .collect();
-            order.sort_unstable();
-            let rows: Vec<[f64; 6]> = order
-                .iter()
-                .map(|&i| {
-                    let scale = e.eigenvalues[i].sqrt();
-                    std::array::from_fn(|k| scale * e.eigenvectors[(k, i)])
-                })
-                .collect();
-            factors.push((rank, rows));
-            rank += factors.last().map_or(0, |f| f.1.len());
-        }
+        let mass = MassFactor::new(&blocks);
+        let rank = mass.rank;
         // Ψ·diag(√(2ζω)) column by column, then G = (ΨD½)(ΨD½)ᵀ.
         let mut psi = Mat::<f64>::zeros(rank, elastic.len());
         for (c, (&mode, &coef)) in elastic.iter().zip(&coefficients).enumerate() {
             let scale = coef.max(0.0).sqrt();
-            for (b, (first, rows)) in factors.iter().enumerate() {
-                for (i, row) in rows.iter().enumerate() {
-                    let dot: f64 = (0..6)
-                        .map(|k| row[k] * modes.shapes[(6 * b + k, mode)])
-                        .sum();
-                    psi[(first + i, c)] = dot * scale;
-                }
+            let shape: Vec<f64> = (0..n).map(|i| modes.shapes[(i, mode)]).collect();
+            for (i, w) in mass.apply(&shape).into_iter().enumerate() {
+                psi[(i, c)] = w * scale;
             }
         }
         let g = &psi * psi.transpose();
@@ -81,8 +140,7 @@ impl ModalDamping {
         ModalDamping {
             n,
             coefficients,
-            factors,
-            rank,
+            mass,
             core,
             free: modes.rigid_body_count > 0,
             blocks,
@@ -92,6 +150,16 @@ impl ModalDamping {
     /// Number of damped modes.
     pub fn mode_count(&self) -> usize {
         self.coefficients.len()
+    }
+
+    /// The mass factor L of C = Lᵀ·G·L.
+    pub fn mass_factor(&self) -> &MassFactor {
+        &self.mass
+    }
+
+    /// The dense core G of C = Lᵀ·G·L (r × r).
+    pub fn core(&self) -> faer::MatRef<'_, f64> {
+        self.core.as_ref()
     }
 
     /// Damping force C·v_el for spatial block velocities `v` ([u̇; ω] per independent node) of
@@ -106,58 +174,31 @@ impl ModalDamping {
         } else {
             v
         };
-        let mut w = Mat::<f64>::zeros(self.rank, 1);
-        for (b, (first, rows)) in self.factors.iter().enumerate() {
-            let vb = &v_el[6 * b..6 * b + 6];
-            for (i, row) in rows.iter().enumerate() {
-                w[(first + i, 0)] = (0..6).map(|k| row[k] * vb[k]).sum();
-            }
-        }
-        let mut u = Mat::<f64>::zeros(self.rank, 1);
+        let w = self.mass.apply(v_el);
+        let w = faer::MatRef::from_column_major_slice(&w, self.mass.rank, 1);
+        let mut u = Mat::<f64>::zeros(self.mass.rank, 1);
         faer::linalg::matmul::matmul(
             u.as_mut(),
             faer::Accum::Replace,
             self.core.as_ref(),
-            w.as_ref(),
+            w,
             1.0,
             faer::Par::Seq,
         );
         let mut out = vec![0.0; self.n];
-        for (b, (first, rows)) in self.factors.iter().enumerate() {
-            for (i, row) in rows.iter().enumerate() {
-                for k in 0..6 {
-                    out[6 * b + k] += row[k] * u[(first + i, 0)];
-                }
-            }
-        }
+        let u: Vec<f64> = (0..self.mass.rank).map(|i| u[(i, 0)]).collect();
+        self.mass.add_transpose(&u, 1.0, &mut out);
         out
     }
 
     /// Adds `scale`·C to a dense n × n matrix (column-major, `a[i + n·j]`).
     pub fn add_to_dense(&self, a: &mut [f64], scale: f64) {
-        let (n, r) = (self.n, self.rank);
-        // L row i as (block, values).
-        let mut rows = Vec::with_capacity(r);
-        for (b, (_, rs)) in self.factors.iter().enumerate() {
-            rows.extend(rs.iter().map(|row| (b, row)));
-        }
-        // T = G·L (r × n), then C = Lᵀ·T.
-        let mut t = vec![0.0; r * n];
-        for (j, &(b, row)) in rows.iter().enumerate() {
-            for k in 0..6 {
-                let dst = &mut t[(6 * b + k) * r..(6 * b + k + 1) * r];
-                for (i, d) in dst.iter_mut().enumerate() {
-                    *d += self.core[(i, j)] * row[k];
-                }
-            }
-        }
-        for c in 0..n {
-            let tc = &t[c * r..(c + 1) * r];
-            for (i, &(b, row)) in rows.iter().enumerate() {
-                let value = tc[i] * scale;
-                for k in 0..6 {
-                    a[6 * b + k + n * c] += row[k] * value;
-                }
+        let n = self.n;
+        let lt = self.mass.transpose_dense();
+        let c = &lt * &self.core * lt.transpose();
+        for j in 0..n {
+            for i in 0..n {
+                a[i + n * j] += scale * c[(i, j)];
             }
         }
     }

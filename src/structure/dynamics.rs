@@ -11,6 +11,7 @@ use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
 use super::configuration::Configuration;
 use super::damping::ModalDamping;
+use super::damping_carry::CarriedDamping;
 use super::inertia::{nonlinear_inertia, solve_massive};
 use super::iteration_matrix::IterationFactor;
 use super::nonlinear::{FailureReason, LoadCase, NonlinearError, NonlinearStructure};
@@ -60,6 +61,8 @@ pub struct TransientSolver<'a> {
     factor: std::cell::RefCell<Option<IterationFactor>>,
     /// Steps taken (the residual-check cadence of exact linear corrections).
     steps_taken: std::cell::Cell<usize>,
+    /// Damping forces carried through linear steps.
+    carried: std::cell::RefCell<CarriedDamping>,
     damping: Option<&'a ModalDamping>,
     bodies: Vec<NodeBody>,
     options: TransientOptions,
@@ -78,6 +81,7 @@ impl<'a> TransientSolver<'a> {
             factor: std::cell::RefCell::new(None),
             factor_age: std::cell::Cell::new(0),
             steps_taken: std::cell::Cell::new(0),
+            carried: std::cell::RefCell::new(CarriedDamping::default()),
             damping,
             bodies: structure.linear.independent_bodies(),
             options,
@@ -117,7 +121,7 @@ impl<'a> TransientSolver<'a> {
             tangent: false,
         };
         let loads = forcing.loads(&state, &state, at_rest);
-        let r = self.residual(&state, &loads, None).r;
+        let r = self.residual(&state, &loads, None, None).r;
         for (b, body) in self.bodies.iter().enumerate() {
             // Spatial block mass = diag(I, R)·(symmetric material form).
             let m = self.material_mass(b, body, &state);
@@ -150,12 +154,14 @@ impl<'a> TransientSolver<'a> {
     }
 
     /// Residual r = f_int − f_ext + f_inertia + f_damping, and tangent values when
-    /// `coefficients` = (β′, γ′, Λ per block) are given.
+    /// `coefficients` = (β′, γ′, Λ per block) are given; `damping_force` is f_damping when
+    /// already known (carried through a linear step).
     fn residual(
         &self,
         state: &DynamicState,
         loads: &ExternalLoads,
         coefficients: Option<(f64, f64, &[Matrix3<f64>])>,
+        damping_force: Option<&[f64]>,
     ) -> DynamicResidual {
         let s = &self.structure;
         let lambda = loads.lambda;
@@ -212,7 +218,11 @@ impl<'a> TransientSolver<'a> {
                 pattern.add(t, 6 * b, 6 * b, &k);
             }
         }
-        if let Some(d) = self.damping {
+        if let Some(fd) = damping_force {
+            for (ri, f) in r.iter_mut().zip(fd) {
+                *ri += f;
+            }
+        } else if let Some(d) = self.damping {
             let (positions, spatial) = self.spatial_velocity(state);
             let fd = d.force(
                 &positions,
@@ -317,12 +327,12 @@ impl<'a> TransientSolver<'a> {
             Predictor::ConstantVelocity => (0..6 * blocks).map(|i| h * state.velocity[i]).collect(),
             Predictor::ConstantAcceleration => (0..6 * blocks)
                 .map(|i| {
-                    let a = (state.acceleration[i]
-                        - sc.alpha_m * state.algorithmic_acceleration[i])
-                        / (1.0 - sc.alpha_m);
-                    h * state.velocity[i]
-                        + h * h
-                            * ((0.5 - sc.beta) * state.algorithmic_acceleration[i] + sc.beta * a)
+                    sc.predicted_increment(
+                        h,
+                        state.velocity[i],
+                        state.algorithmic_acceleration[i],
+                        state.acceleration[i],
+                    )
                 })
                 .collect(),
         };
@@ -337,9 +347,17 @@ impl<'a> TransientSolver<'a> {
         self.steps_taken.set(taken + 1);
         let exact_correction = o.kinematics == Kinematics::Linear
             && forcing.affine()
+            && predictor == Predictor::ConstantAcceleration
             && taken % LINEAR_CHECK_STEPS != 0;
+        // … and then the damping forces are carried: C·Θ_pred and C·v_pred without a product.
+        let carry = self.damping.filter(|_| exact_correction).map(|d| {
+            let images = self.carried.borrow().images(d, state);
+            let c_theta = images.predicted_increment(&sc, h);
+            let c_velocity = images.advance(&sc, h, &c_theta).velocity;
+            (images, c_theta, c_velocity)
+        });
         for it in 1..=o.max_iterations {
-            self.kinematic_update(state, &theta, &mut next, beta_p, gamma_p);
+            self.kinematic_update(state, &theta, &mut next);
             let lambdas = self.rotation_jacobians(state, &theta);
             // Modified Newton: the linear kinematics keep one factorisation for the whole run
             // (constant iteration matrix); the nonlinear one refactorises at the start of each
@@ -362,7 +380,8 @@ impl<'a> TransientSolver<'a> {
                 };
                 let loads = forcing.loads(state, &next, c);
                 let coefficients = refactor.then_some((beta_p, gamma_p, lambdas.as_slice()));
-                self.residual(&next, &loads, coefficients)
+                let damping_force = carry.as_ref().filter(|_| it == 1).map(|c| c.2.as_slice());
+                self.residual(&next, &loads, coefficients, damping_force)
             };
             let norm = r.iter().map(|x| x * x).sum::<f64>().sqrt();
             if !norm.is_finite() {
@@ -386,8 +405,8 @@ impl<'a> TransientSolver<'a> {
                 .as_ref()
                 .ok_or_else(|| fail(FailureReason::SingularTangent))?;
             let neg: Vec<f64> = r.iter().map(|x| -x).collect();
-            let delta = lu
-                .solve(&neg)
+            let (delta, c_delta) = lu
+                .solve_with_damping(&neg)
                 .ok_or_else(|| fail(FailureReason::SingularTangent))?;
             drop(guard);
             let dn = delta.iter().map(|x| x * x).sum::<f64>().sqrt();
@@ -399,6 +418,7 @@ impl<'a> TransientSolver<'a> {
                 && dn <= o.displacement_tolerance * (1.0 + tn)
             {
                 forcing.accept(&next);
+                self.carried.borrow_mut().set(&next, None);
                 self.factor_age.set(self.factor_age.get() + 1);
                 let report = StepReport {
                     iterations: it,
@@ -411,8 +431,14 @@ impl<'a> TransientSolver<'a> {
                 return Err(fail(FailureReason::NotFinite));
             }
             if exact_correction && it == 1 {
-                self.kinematic_update(state, &theta, &mut next, beta_p, gamma_p);
+                self.kinematic_update(state, &theta, &mut next);
                 forcing.accept(&next);
+                let images = carry.zip(c_delta).map(|((images, c_theta, _), c_delta)| {
+                    let c_theta: Vec<f64> =
+                        c_theta.iter().zip(&c_delta).map(|(a, b)| a + b).collect();
+                    images.advance(&sc, h, &c_theta)
+                });
+                self.carried.borrow_mut().set(&next, images);
                 self.factor_age.set(self.factor_age.get() + 1);
                 let report = StepReport {
                     iterations: it,
@@ -490,27 +516,19 @@ impl<'a> TransientSolver<'a> {
     }
 
     /// Newmark/α relations: accelerations and velocities at n+1 from Θ.
-    fn kinematic_update(
-        &self,
-        state: &DynamicState,
-        theta: &[f64],
-        next: &mut DynamicState,
-        _beta_p: f64,
-        _gamma_p: f64,
-    ) {
+    fn kinematic_update(&self, state: &DynamicState, theta: &[f64], next: &mut DynamicState) {
         let (h, sc) = (self.options.step, self.options.scheme);
         for (i, th) in theta.iter().enumerate() {
-            let a = (th
-                - h * state.velocity[i]
-                - h * h * (0.5 - sc.beta) * state.algorithmic_acceleration[i])
-                / (h * h * sc.beta);
-            next.algorithmic_acceleration[i] = a;
-            next.velocity[i] = state.velocity[i]
-                + h * ((1.0 - sc.gamma) * state.algorithmic_acceleration[i] + sc.gamma * a);
-            next.acceleration[i] = ((1.0 - sc.alpha_m) * a
-                + sc.alpha_m * state.algorithmic_acceleration[i]
-                - sc.alpha_f * state.acceleration[i])
-                / (1.0 - sc.alpha_f);
+            let (v, a_alg, a) = sc.advance(
+                h,
+                *th,
+                state.velocity[i],
+                state.algorithmic_acceleration[i],
+                state.acceleration[i],
+            );
+            next.velocity[i] = v;
+            next.algorithmic_acceleration[i] = a_alg;
+            next.acceleration[i] = a;
         }
     }
 

@@ -1,24 +1,35 @@
 //! The factorised Newton iteration matrix of the time integration (DESIGN §4).
 //!
-//! Nonlinear kinematics factor the sparse tangent K_T + β′·M_T + (load tangent) with the
+//! Nonlinear kinematics factor the sparse tangent A = K_T + β′·M_T + (load tangent) with the
 //! symbolic LU reused; modal damping (dense, rank M) stays out of it. Linear kinematics factor
-//! their constant matrix once per run, so there the damping enters exactly, S = A + γ′·C with C
-//! the modal damping matrix, and the affine equations converge in one correction.
+//! their constant matrix once per run, so there the damping enters exactly, S = A + γ′·C with
+//! C = Lᵀ·G·L the modal damping matrix, and the affine equations converge in one correction.
+//! S is solved by the Woodbury identity: the sparse LU of A and an r × r dense operator
+//! H = (I + γ′·G·L·A⁻¹·Lᵀ)⁻¹·γ′·G (r = rank M), so that S·δ = b ⇔ δ = A⁻¹(b − Lᵀ·z),
+//! z = H·L·A⁻¹·b, and γ′·C·δ = Lᵀ·z comes with it.
 
-use faer::linalg::solvers::DenseSolveCore;
+use faer::linalg::solvers::Solve;
 use faer::sparse::linalg::solvers::Lu;
-use faer::{Accum, Mat, Par};
+use faer::{Accum, Mat, MatRef, Par};
 
-use super::damping::ModalDamping;
+use super::damping::{MassFactor, ModalDamping};
 use super::nonlinear::NonlinearStructure;
+
+/// The damped iteration matrix S = A + γ′·Lᵀ·G·L in Woodbury form.
+pub struct DampedFactor {
+    lu: Lu<usize, f64>,
+    mass: MassFactor,
+    /// H = (I + γ′·G·W)⁻¹·γ′·G with W = L·A⁻¹·Lᵀ (r × r).
+    capacitance: Mat<f64>,
+    gamma_p: f64,
+}
 
 /// A factorised iteration matrix.
 pub enum IterationFactor {
     /// Sparse LU of the tangent (symbolic analysis shared with the structure).
     Sparse(Box<Lu<usize, f64>>),
-    /// Explicit inverse of the tangent plus γ′·C (from its dense LU): one matrix-vector
-    /// product per solve, as the matrix is factorised once and solved with at every iteration.
-    Dense(Mat<f64>),
+    /// The tangent plus γ′·C (linear kinematics with damping).
+    Damped(Box<DampedFactor>),
 }
 
 impl IterationFactor {
@@ -29,46 +40,64 @@ impl IterationFactor {
             .map(|lu| IterationFactor::Sparse(Box::new(lu)))
     }
 
-    /// Dense LU of the tangent values plus `gamma_p`·C (the exact iteration matrix of a damped
-    /// structure).
+    /// The tangent values plus `gamma_p`·C (the exact iteration matrix of a damped structure):
+    /// sparse LU of the tangent A, then W = L·A⁻¹·Lᵀ by r sparse solves and the dense LU of
+    /// the capacitance I + γ′·G·W, which is close to I (γ′·C is small beside A).
     pub fn with_damping(
         structure: &NonlinearStructure,
         values: Vec<f64>,
         damping: &ModalDamping,
         gamma_p: f64,
     ) -> Option<Self> {
-        let n = structure.dof_count();
-        let sparse = structure.pattern().matrix(values);
-        let mut dense = vec![0.0; n * n];
-        let col_ptr = sparse.symbolic().col_ptr();
-        let row_idx = sparse.symbolic().row_idx();
-        for c in 0..n {
-            for p in col_ptr[c]..col_ptr[c + 1] {
-                dense[row_idx[p] + n * c] += sparse.val()[p];
+        let lu = structure.factorize(values)?;
+        let mass = damping.mass_factor().clone();
+        let r = mass.rank();
+        let mut a_inv_lt = mass.transpose_dense();
+        lu.solve_in_place(a_inv_lt.as_mut());
+        let mut w = Mat::<f64>::zeros(r, r);
+        for j in 0..r {
+            let col: Vec<f64> = (0..a_inv_lt.nrows()).map(|i| a_inv_lt[(i, j)]).collect();
+            for (i, v) in mass.apply(&col).into_iter().enumerate() {
+                w[(i, j)] = v;
             }
         }
-        damping.add_to_dense(&mut dense, gamma_p);
-        if !dense.iter().all(|v| v.is_finite()) {
-            return None;
+        let g = damping.core() * gamma_p;
+        let mut capacitance = &g * &w;
+        for i in 0..r {
+            capacitance[(i, i)] += 1.0;
         }
-        let inverse = Mat::from_fn(n, n, |i, j| dense[i + n * j])
-            .partial_piv_lu()
-            .inverse();
-        let finite = (0..n).all(|j| (0..n).all(|i| inverse[(i, j)].is_finite()));
-        finite.then_some(IterationFactor::Dense(inverse))
+        let h = capacitance.partial_piv_lu().solve(&g);
+        let finite = (0..r).all(|j| (0..r).all(|i| h[(i, j)].is_finite()));
+        finite.then(|| {
+            IterationFactor::Damped(Box::new(DampedFactor {
+                lu,
+                mass,
+                capacitance: h,
+                gamma_p,
+            }))
+        })
     }
 
-    /// Solves S·x = b; `None` if the solution is not finite.
-    pub fn solve(&self, b: &[f64]) -> Option<Vec<f64>> {
+    /// Solves S·x = b and returns, for the damped matrix, also C·x (from the Woodbury
+    /// correction, without a product by C); `None` if the solution is not finite.
+    pub fn solve_with_damping(&self, b: &[f64]) -> Option<(Vec<f64>, Option<Vec<f64>>)> {
         match self {
-            IterationFactor::Sparse(lu) => NonlinearStructure::solve(lu, b),
-            IterationFactor::Dense(inverse) => {
-                let rhs = Mat::<f64>::from_fn(b.len(), 1, |i, _| b[i]);
-                let mut out = Mat::<f64>::zeros(b.len(), 1);
-                let (out_mut, a, r) = (out.as_mut(), inverse.as_ref(), rhs.as_ref());
-                faer::linalg::matmul::matmul(out_mut, Accum::Replace, a, r, 1.0, Par::Seq);
-                let x: Vec<f64> = (0..b.len()).map(|i| out[(i, 0)]).collect();
-                x.iter().all(|v| v.is_finite()).then_some(x)
+            IterationFactor::Sparse(lu) => NonlinearStructure::solve(lu, b).map(|x| (x, None)),
+            IterationFactor::Damped(f) => {
+                let x0 = NonlinearStructure::solve(&f.lu, b)?;
+                let y = f.mass.apply(&x0);
+                let r = y.len();
+                let mut z = Mat::<f64>::zeros(r, 1);
+                let y = MatRef::from_column_major_slice(&y, r, 1);
+                let h = f.capacitance.as_ref();
+                faer::linalg::matmul::matmul(z.as_mut(), Accum::Replace, h, y, 1.0, Par::Seq);
+                let z: Vec<f64> = (0..r).map(|i| z[(i, 0)]).collect();
+                let mut rhs = b.to_vec();
+                f.mass.add_transpose(&z, -1.0, &mut rhs);
+                let x = NonlinearStructure::solve(&f.lu, &rhs)?;
+                let mut cx = vec![0.0; b.len()];
+                f.mass.add_transpose(&z, 1.0 / f.gamma_p, &mut cx);
+                Some((x, Some(cx)))
             }
         }
     }

@@ -7,6 +7,7 @@ mod configuration;
 mod constraints;
 mod corotational;
 mod damping;
+mod damping_carry;
 mod dynamics;
 mod frame;
 mod inertia;

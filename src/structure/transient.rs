@@ -40,6 +40,25 @@ impl GeneralizedAlpha {
     }
 }
 
+impl GeneralizedAlpha {
+    /// Constant-acceleration predictor of one component: Θ = h·v + h²((½ − β)·a_alg + β·â)
+    /// with â = (a − α_m·a_alg)/(1 − α_m).
+    pub fn predicted_increment(&self, h: f64, v: f64, a_alg: f64, a: f64) -> f64 {
+        let a_hat = (a - self.alpha_m * a_alg) / (1.0 - self.alpha_m);
+        h * v + h * h * ((0.5 - self.beta) * a_alg + self.beta * a_hat)
+    }
+
+    /// Newmark/α relations of one component: (v, a_alg, a) at n+1 from the increment Θ and
+    /// the values (v, a_alg, a) at n. Linear, so it maps C·(…) to C·(…) as well.
+    pub fn advance(&self, h: f64, theta: f64, v: f64, a_alg: f64, a: f64) -> (f64, f64, f64) {
+        let next_alg = (theta - h * v - h * h * (0.5 - self.beta) * a_alg) / (h * h * self.beta);
+        let next_v = v + h * ((1.0 - self.gamma) * a_alg + self.gamma * next_alg);
+        let next_a = ((1.0 - self.alpha_m) * next_alg + self.alpha_m * a_alg - self.alpha_f * a)
+            / (1.0 - self.alpha_f);
+        (next_v, next_alg, next_a)
+    }
+}
+
 /// Time-integration settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TransientOptions {
