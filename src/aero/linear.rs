@@ -99,6 +99,8 @@ pub struct DenseAeroOperator {
 #[derive(Debug, Clone, PartialEq)]
 pub struct LinearAero {
     blocks: Vec<StripBlock>,
+    /// Per strip the rows a time step needs — nodal loads, α_in, α_g — contiguous.
+    compact: Vec<CompactBlock>,
     controls: usize,
     nodes: usize,
 }
@@ -111,7 +113,7 @@ impl LinearAero {
         controls: &[f64],
     ) -> Self {
         let jig = strips.jig_motion();
-        let blocks = strips
+        let blocks: Vec<StripBlock> = strips
             .strips()
             .iter()
             .map(|s| {
@@ -119,8 +121,10 @@ impl LinearAero {
                 strip_block(s, &jig, flight, options, control)
             })
             .collect();
+        let compact = blocks.iter().map(CompactBlock::new).collect();
         LinearAero {
             blocks,
+            compact,
             controls: controls.len(),
             nodes: strips.node_count(),
         }
@@ -242,16 +246,60 @@ impl LinearAero {
     /// per strip, of a checked state.
     pub(crate) fn lag_targets(&self, strips: &AeroStrips, state: &AeroState) -> Vec<[f64; 2]> {
         let jig = strips.jig_positions();
-        self.blocks
-            .iter()
-            .zip(strips.strips())
+        let parts = self.blocks.iter().zip(&self.compact).zip(strips.strips());
+        parts
             .enumerate()
-            .map(|(k, (b, s))| {
+            .map(|(k, ((b, c), s))| {
                 let y = block_inputs(b, s, k, jig, state);
-                [ROW_INCIDENCE, ROW_GUST_ANGLE]
-                    .map(|row| b.reference[row] + b.matrix.row(row).dot(&y.transpose()))
+                let o = c.targets_reference + c.targets * y;
+                [o[0], o[1]]
             })
             .collect()
+    }
+
+    /// The nodal loads and the lag targets [α_in, α_g] of [`LinearAero::evaluate`] alone, from
+    /// the compact rows (the same products, so the same numbers).
+    pub(crate) fn loads_and_targets(
+        &self,
+        strips: &AeroStrips,
+        state: &AeroState,
+    ) -> (Vec<Vector6<f64>>, Vec<[f64; 2]>) {
+        let jig = strips.jig_positions();
+        let mut nodal = vec![Vector6::zeros(); self.nodes];
+        let mut targets = Vec::with_capacity(self.blocks.len());
+        let parts = self.blocks.iter().zip(&self.compact).zip(strips.strips());
+        for (k, ((b, c), s)) in parts.enumerate() {
+            let y = block_inputs(b, s, k, jig, state);
+            let o = c.loads_reference + c.loads * y;
+            for (j, &node) in b.nodes.iter().enumerate() {
+                nodal[node] += o.fixed_rows::<6>(6 * j);
+            }
+            let t = c.targets_reference + c.targets * y;
+            targets.push([t[0], t[1]]);
+        }
+        (nodal, targets)
+    }
+}
+
+/// The rows of a strip block one time step needs.
+#[derive(Debug, Clone, PartialEq)]
+struct CompactBlock {
+    loads: SMatrix<f64, 12, COLS>,
+    loads_reference: SVector<f64, 12>,
+    /// Rows α_in, α_g.
+    targets: SMatrix<f64, 2, COLS>,
+    targets_reference: SVector<f64, 2>,
+}
+
+impl CompactBlock {
+    fn new(b: &StripBlock) -> Self {
+        let rows = [ROW_INCIDENCE, ROW_GUST_ANGLE];
+        CompactBlock {
+            loads: b.matrix.fixed_rows::<12>(ROW_LOADS).into_owned(),
+            loads_reference: b.reference.fixed_rows::<12>(ROW_LOADS).into_owned(),
+            targets: SMatrix::from_fn(|i, j| b.matrix[(rows[i], j)]),
+            targets_reference: SVector::from_fn(|i, _| b.reference[rows[i]]),
+        }
     }
 }
 

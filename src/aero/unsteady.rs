@@ -254,6 +254,59 @@ impl StripAero {
         Ok(self.linear.lag_targets(&self.strips, state))
     }
 
+    /// Nonlinear mode with the lag states advanced in the same pass: each strip is evaluated
+    /// with the lags of `state`, `advance(k, load)` returns its new lags z′, and the nodal loads
+    /// are those at z′. At fixed kinematics the lift is affine in the lags (C_L = slope·(…
+    /// + Σ aᵢzᵢ), along the lift direction at the quarter chord; the moment does not depend on
+    /// them), so the force at z′ is F + lift_dir·q·c·w·slope·Σ aᵢ(z′ᵢ − zᵢ): one evaluation
+    /// instead of two. The strip outputs and lag rates are those at the lags of `state`.
+    pub fn evaluate_advancing_lags(
+        &self,
+        state: &AeroState,
+        advance: &mut dyn FnMut(usize, &StripLoad) -> [f64; LAG_STATES_PER_STRIP],
+    ) -> Result<AeroLoads, StripError> {
+        self.check(state)?;
+        let n = self.strips.len();
+        let mut out = AeroLoads {
+            nodal: vec![Vector6::zeros(); self.strips.node_count()],
+            lag_rates: Vec::with_capacity(LAG_STATES_PER_STRIP * n),
+            strips: Vec::with_capacity(n),
+        };
+        let (a, k) = (WAGNER.amplitudes, KUSSNER.amplitudes);
+        let amplitudes = [a[0], a[1], k[0], k[1]];
+        for (i, s) in self.strips.strips().iter().enumerate() {
+            let kin = kinematics(s, state.nodes, state.accelerations);
+            let inputs = strip_inputs(s, i, state);
+            let (load, rates) = strip_loads(s, &kin, &self.flight, &self.options, &inputs);
+            let next = advance(i, &load);
+            let qcw = 0.5 * self.flight.density * load.airspeed * load.airspeed * s.chord * s.width;
+            let dcl: f64 = (0..LAG_STATES_PER_STRIP)
+                .map(|w| amplitudes[w] * (next[w] - inputs.lag[w]))
+                .sum();
+            let force = load.force + load.lift_direction * (qcw * s.lift_slope() * dcl);
+            transfer(
+                &s.attachment,
+                &kin.levers,
+                force,
+                load.moment,
+                &mut out.nodal,
+            );
+            out.lag_rates.extend_from_slice(&rates);
+            out.strips.push(load);
+        }
+        Ok(out)
+    }
+
+    /// Linear mode only: the nodal loads and per strip [α_in, α_g] of
+    /// [`StripAero::evaluate`], without the other strip outputs.
+    pub fn linear_loads_and_targets(
+        &self,
+        state: &AeroState,
+    ) -> Result<(Vec<Vector6<f64>>, Vec<[f64; 2]>), StripError> {
+        self.check(state)?;
+        Ok(self.linear.loads_and_targets(&self.strips, state))
+    }
+
     /// Strip loads as nodal 6-vectors and the lag-state rates.
     pub fn evaluate(&self, mode: Kinematics, state: &AeroState) -> Result<AeroLoads, StripError> {
         self.check(state)?;

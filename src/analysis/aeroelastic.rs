@@ -1,9 +1,6 @@
 //! The aeroelastic aircraft: structure, unsteady strip aerodynamics (3D-corrected by the vortex
-//! lattice), modal damping and a flight condition, with the coupling of the strip loads and lag
-//! states into the structural time integration (DESIGN §7).
-//!
-//! Lag states advance by the trapezoidal rule, condensed per step: with ż = λ(α − z),
-//! z_{n+1} = (z_n + ½h·ż_n + ½h·λ·α_{n+1}) / (1 + ½h·λ), so they are no extra Newton unknowns.
+//! lattice), modal damping and a flight condition, with the jig aero tangent and the node motions
+//! the forcing of a gust run ([`AeroForcing`]) couples into the time integration (DESIGN §7).
 
 use nalgebra::{Matrix6, Vector3};
 
@@ -13,16 +10,16 @@ use crate::aero::linear::{
 };
 use crate::aero::vlm::{VlmError, VlmSolution};
 use crate::aero::{
-    AeroOptions, AeroState, AeroStrips, FlightCondition, GustEncounter, KUSSNER,
-    Kinematics as AeroKinematics, NodeAcceleration, NodeMotion, StripAero, StripError, VlmOptions,
-    VortexLattice, WAGNER,
+    AeroOptions, AeroStrips, FlightCondition, NodeAcceleration, NodeMotion, StripAero, StripError,
+    VlmOptions, VortexLattice,
 };
 use crate::model::ValidatedModel;
 use crate::structure::{
-    Configuration, DynamicState, ExternalLoads, Forcing, IterationCoefficients, Kinematics,
-    LinearStructure, LoadCase, ModalAnalysis, ModalDamping, NodalLoad, NodeDofs,
-    NonlinearStructure, StructureError, exp_map,
+    Configuration, DynamicState, IterationCoefficients, Kinematics, LinearStructure, LoadCase,
+    ModalAnalysis, ModalDamping, NodeDofs, NonlinearStructure, StructureError, exp_map,
 };
+
+pub use super::aero_forcing::AeroForcing;
 
 /// Standard gravity [m/s²].
 pub const STANDARD_GRAVITY: f64 = 9.80665;
@@ -321,270 +318,6 @@ impl VlmCache {
         }
         Ok(solution)
     }
-}
-
-/// Strip loads and lag states at the end of a step.
-#[derive(Clone)]
-struct StripStep {
-    nodal: Vec<nalgebra::Vector6<f64>>,
-    lag: Vec<f64>,
-    rate: Vec<f64>,
-}
-
-/// The forcing of a gust run: gravity and the unsteady strip loads with their lag states.
-pub struct AeroForcing<'a> {
-    pub system: &'a AeroelasticModel,
-    pub kinematics: Kinematics,
-    pub gust: Option<GustEncounter>,
-    pub controls: Vec<f64>,
-    /// Lag states and their rates at the start of the current step.
-    pub lag: Vec<f64>,
-    pub lag_rate: Vec<f64>,
-    step: f64,
-    /// Set when an evaluation failed (reported by the caller instead of a NaN).
-    pub failure: Option<StripError>,
-    /// The state of the last evaluation and its lag states: a step is accepted at the iterate
-    /// evaluated last, so `accept` need not evaluate the strips again.
-    last: Option<(DynamicState, StripStep)>,
-}
-
-impl<'a> AeroForcing<'a> {
-    pub fn new(
-        system: &'a AeroelasticModel,
-        kinematics: Kinematics,
-        gust: Option<GustEncounter>,
-        controls: Vec<f64>,
-        lag: Vec<f64>,
-    ) -> Self {
-        let n = lag.len();
-        AeroForcing {
-            system,
-            kinematics,
-            gust,
-            controls,
-            lag,
-            lag_rate: vec![0.0; n],
-            step: 0.0,
-            failure: None,
-            last: None,
-        }
-    }
-
-    fn mode(&self) -> AeroKinematics {
-        match self.kinematics {
-            Kinematics::Linear => AeroKinematics::Linear,
-            Kinematics::Nonlinear => AeroKinematics::Nonlinear,
-        }
-    }
-
-    /// λ of lag state w of strip k (1/s).
-    fn rate_constant(&self, k: usize, w: usize, airspeed: f64) -> f64 {
-        let b = 0.5 * self.system.aero.strips().strips()[k].chord;
-        let beta = if w < 2 {
-            WAGNER.exponents[w]
-        } else {
-            KUSSNER.exponents[w - 2]
-        };
-        beta * airspeed / b
-    }
-
-    /// The lag states at the end of a step of size h and their rates, from each strip's
-    /// targets [α_in, α_g] and airspeed at the end of the step (trapezoidal rule).
-    fn advance_lags(
-        &self,
-        targets: impl Iterator<Item = ([f64; 2], f64)>,
-        h: f64,
-    ) -> (Vec<f64>, Vec<f64>) {
-        let mut lag = self.lag.clone();
-        let mut rate = vec![0.0; lag.len()];
-        for (k, ([incidence, gust_angle], airspeed)) in targets.enumerate() {
-            for w in 0..4 {
-                let target = if w < 2 { incidence } else { gust_angle };
-                let lam = self.rate_constant(k, w, airspeed);
-                let i = 4 * k + w;
-                lag[i] = (self.lag[i] + 0.5 * h * self.lag_rate[i] + 0.5 * h * lam * target)
-                    / (1.0 + 0.5 * h * lam);
-                rate[i] = lam * (target - lag[i]);
-            }
-        }
-        (lag, rate)
-    }
-
-    /// Gust velocities at the strips' leading edges (jig positions in linear runs).
-    fn gust_velocities(
-        &self,
-        motions: &[NodeMotion],
-        time: f64,
-    ) -> Result<Vec<Vector3<f64>>, StripError> {
-        let aero = &self.system.aero;
-        match &self.gust {
-            Some(g) => aero.gust_at_leading_edges(self.mode(), motions, g, time),
-            None => Ok(vec![Vector3::zeros(); aero.strips().len()]),
-        }
-    }
-
-    /// Linear runs: the lag states and rates at the end of the step from the lag-target rows of
-    /// the strip blocks alone (no loads), for a state accepted without being evaluated.
-    fn linear_lags(
-        &self,
-        state: &DynamicState,
-        h: f64,
-    ) -> Result<(Vec<f64>, Vec<f64>), StripError> {
-        let aero = &self.system.aero;
-        let (motions, accelerations) = self.system.node_motions(state, self.kinematics);
-        let gust = self.gust_velocities(&motions, state.time)?;
-        let probe = AeroState {
-            nodes: &motions,
-            accelerations: Some(&accelerations),
-            lag: &self.lag,
-            gust: &gust,
-            controls: &self.controls,
-        };
-        let targets = aero.linear_lag_targets(&probe)?;
-        let speeds = aero.linear().blocks().iter().map(|b| b.reference_airspeed);
-        Ok(self.advance_lags(targets.into_iter().zip(speeds), h))
-    }
-
-    /// Nodal strip loads, the lag states at the end of a step of size h, and their rates.
-    fn evaluate_step(&self, state: &DynamicState, h: f64) -> Result<StripStep, StripError> {
-        let aero = &self.system.aero;
-        let (motions, accelerations) = self.system.node_motions(state, self.kinematics);
-        let gust = self.gust_velocities(&motions, state.time)?;
-        let probe = AeroState {
-            nodes: &motions,
-            accelerations: Some(&accelerations),
-            lag: &self.lag,
-            gust: &gust,
-            controls: &self.controls,
-        };
-        let inputs = aero.evaluate(self.mode(), &probe)?;
-        let targets = inputs
-            .strips
-            .iter()
-            .map(|s| ([s.incidence, s.gust_angle], s.airspeed));
-        let (lag, rate) = self.advance_lags(targets, h);
-        let nodal = match self.kinematics {
-            // The linear loads are affine in the lag states: add their columns times the change.
-            Kinematics::Linear => {
-                let mut nodal = inputs.nodal;
-                for (k, block) in aero.linear().blocks().iter().enumerate() {
-                    let m = &block.matrix;
-                    for (j, &node) in block.nodes.iter().enumerate() {
-                        for (i, f) in nodal[node].iter_mut().enumerate() {
-                            let row = ROW_LOADS + 6 * j + i;
-                            *f += (0..4)
-                                .map(|w| {
-                                    m[(row, COL_LAG + w)] * (lag[4 * k + w] - self.lag[4 * k + w])
-                                })
-                                .sum::<f64>();
-                        }
-                    }
-                }
-                nodal
-            }
-            Kinematics::Nonlinear => {
-                aero.evaluate(self.mode(), &AeroState { lag: &lag, ..probe })?
-                    .nodal
-            }
-        };
-        Ok(StripStep { nodal, lag, rate })
-    }
-
-    /// ∂z/∂α_in of Wagner state w of strip k for a step h (1 in steady state, h → ∞).
-    fn kappa(&self, h: f64) -> impl Fn(usize, usize) -> f64 + '_ {
-        move |k, w| {
-            let lam = self.rate_constant(k, w, self.system.flight.airspeed);
-            if h.is_finite() {
-                0.5 * h * lam / (1.0 + 0.5 * h * lam)
-            } else {
-                1.0
-            }
-        }
-    }
-}
-
-impl Forcing for AeroForcing<'_> {
-    fn loads(
-        &mut self,
-        _previous: &DynamicState,
-        state: &DynamicState,
-        c: IterationCoefficients,
-    ) -> ExternalLoads {
-        self.step = c.step;
-        let mut case = self.system.gravity();
-        let evaluated = self.evaluate_step(state, c.step);
-        self.last = evaluated
-            .as_ref()
-            .ok()
-            .map(|step| (state.clone(), step.clone()));
-        match evaluated {
-            Ok(StripStep { nodal, .. }) => {
-                case.dead = nodal
-                    .iter()
-                    .enumerate()
-                    .filter(|(_, f)| f.iter().any(|x| *x != 0.0))
-                    .map(|(node, f)| NodalLoad {
-                        node,
-                        force: Vector3::new(f[0], f[1], f[2]),
-                        moment: Vector3::new(f[3], f[4], f[5]),
-                    })
-                    .collect();
-            }
-            Err(e) => {
-                self.failure = Some(e);
-                case.dead = vec![NodalLoad {
-                    node: 0,
-                    force: Vector3::repeat(f64::NAN),
-                    moment: Vector3::zeros(),
-                }];
-            }
-        }
-        let tangent = if c.tangent && c.step > 0.0 {
-            self.system.aero_tangent(c, &self.kappa(c.step))
-        } else {
-            Vec::new()
-        };
-        ExternalLoads {
-            case,
-            lambda: 1.0,
-            tangent,
-        }
-    }
-
-    /// Linear runs: the strip blocks are affine in the motion (gust sampled at the jig, no
-    /// centripetal term), the lag states affine in α_in, and `aero_tangent` their derivative.
-    fn affine(&self) -> bool {
-        self.kinematics == Kinematics::Linear
-    }
-
-    fn accept(&mut self, state: &DynamicState) {
-        let evaluated = match self.last.take() {
-            Some((last, step)) if same_state(&last, state) => Ok((step.lag, step.rate)),
-            // An exact linear correction accepted unevaluated: its loads are not needed.
-            _ if self.kinematics == Kinematics::Linear => self.linear_lags(state, self.step),
-            _ => self
-                .evaluate_step(state, self.step)
-                .map(|step| (step.lag, step.rate)),
-        };
-        match evaluated {
-            Ok((lag, rate)) => {
-                self.lag = lag;
-                self.lag_rate = rate;
-                // A failure of a rejected first attempt of this step does not count.
-                self.failure = None;
-            }
-            Err(e) => self.failure = Some(e),
-        }
-    }
-}
-
-/// Whether two states are the same instant and motion (exact comparison).
-fn same_state(a: &DynamicState, b: &DynamicState) -> bool {
-    a.time == b.time
-        && a.velocity == b.velocity
-        && a.acceleration == b.acceleration
-        && a.rotations == b.rotations
-        && a.configuration == b.configuration
 }
 
 /// A dynamic state at rest in a configuration (rotations additive for linear kinematics).

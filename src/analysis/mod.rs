@@ -1,6 +1,7 @@
 //! Analyses of a validated model (DESIGN §7): the model summary, the aeroelastic model with
 //! its time-domain coupling, trim of the free-flying aircraft, gust response.
 
+mod aero_forcing;
 mod aeroelastic;
 mod flutter;
 mod gust_response;

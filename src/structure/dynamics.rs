@@ -23,8 +23,26 @@ use super::transient::{
 };
 
 /// Nonlinear runs refactorise the iteration matrix at the first iteration of a step once it is
-/// this many steps old (and on every iteration after the fourth of a step).
+/// this many steps old …
 const REFACTOR_STEPS: usize = 4;
+
+/// … and on every iteration after this many of a step, or after the fourth unless the observed
+/// contraction reaches the force tolerance by this iteration. Iterations that contract well
+/// keep the factor: their rate is set by the damping the sparse matrix leaves out, not by its
+/// age, so a new factor there costs without saving iterations.
+const SLOW_ITERATIONS: usize = 6;
+
+/// Margin on the predicted norm: the contraction of modified Newton can slow down.
+const CONTRACTION_MARGIN: f64 = 0.1;
+
+/// Whether a norm (‖r‖ or ‖δ‖) contracting at its last observed rate ρ = n_{k−1}/n_{k−2}
+/// reaches `target` by iterate `SLOW_ITERATIONS` with the margin:
+/// n_{k−1}·ρ^(SLOW_ITERATIONS − k + 1) ≤ margin·target.
+fn contracting_in_time(norms: [f64; 2], target: f64, it: usize) -> bool {
+    let rho = norms[1] / norms[0];
+    let left = SLOW_ITERATIONS.saturating_sub(it) as i32 + 1;
+    rho < 1.0 && norms[1] * rho.powi(left) <= CONTRACTION_MARGIN * target
+}
 
 /// Linear runs with affine forcing accept one exact correction per step without evaluating the
 /// corrected state, and evaluate it (the residual check) on every this many steps.
@@ -356,16 +374,26 @@ impl<'a> TransientSolver<'a> {
             let c_velocity = images.advance(&sc, h, &c_theta).velocity;
             (images, c_theta, c_velocity)
         });
+        // Residual norms of the last two iterates (their ratio is the observed contraction).
+        let mut norms = [f64::NAN; 2];
+        // The force tolerance of the last iterate; the same for the corrections ‖δ‖.
+        let mut target = f64::NAN;
+        let (mut corrections, mut correction_target) = ([f64::NAN; 2], f64::NAN);
         for it in 1..=o.max_iterations {
             self.kinematic_update(state, &theta, &mut next);
             let lambdas = self.rotation_jacobians(state, &theta);
             // Modified Newton: the linear kinematics keep one factorisation for the whole run
-            // (constant iteration matrix); the nonlinear one refactorises at the start of each
-            // step and on every iteration once convergence is slow.
+            // (constant iteration matrix); the nonlinear one refactorises at the start of a step
+            // once the factor is REFACTOR_STEPS old, and on every iteration once convergence is
+            // slow.
             let age = self.factor_age.get();
             let refactor = self.factor.borrow().is_none()
                 || (o.kinematics == Kinematics::Nonlinear
-                    && ((it == 1 && age >= REFACTOR_STEPS) || it > 4));
+                    && ((it == 1 && age >= REFACTOR_STEPS)
+                        || it > SLOW_ITERATIONS
+                        || (it > 4
+                            && !(contracting_in_time(norms, target, it)
+                                && contracting_in_time(corrections, correction_target, it)))));
             let DynamicResidual {
                 r,
                 tangent,
@@ -387,6 +415,8 @@ impl<'a> TransientSolver<'a> {
             if !norm.is_finite() {
                 return Err(fail(FailureReason::NotFinite));
             }
+            norms = [norms[1], norm];
+            target = (o.force_tolerance * scale).max(floor);
             if refactor {
                 self.factor_age.set(0);
                 let values = tangent.ok_or_else(|| fail(FailureReason::SingularTangent))?;
@@ -411,6 +441,8 @@ impl<'a> TransientSolver<'a> {
             drop(guard);
             let dn = delta.iter().map(|x| x * x).sum::<f64>().sqrt();
             let tn = theta.iter().map(|x| x * x).sum::<f64>().sqrt();
+            corrections = [corrections[1], dn];
+            correction_target = o.displacement_tolerance * (1.0 + tn);
             // Converged at this iterate: its residual is small and so is the correction it
             // asks for. The iterate itself is accepted — the state whose residual was checked
             // and whose loads the forcing evaluated last.
@@ -532,18 +564,6 @@ impl<'a> TransientSolver<'a> {
         }
     }
 
-    /// Kinetic energy ½Σ(m|u̇|² + 2u̇·R(Ω×s) + ΩᵀJΩ) of the node bodies.
-    pub fn kinetic_energy(&self, state: &DynamicState) -> f64 {
-        self.bodies
-            .iter()
-            .enumerate()
-            .map(|(b, body)| {
-                let v = Vector6::from_column_slice(&state.velocity[6 * b..6 * b + 6]);
-                0.5 * (v.transpose() * self.material_mass(b, body, state) * v)[0]
-            })
-            .sum()
-    }
-
     /// Rotation of a block's node (identity for linear kinematics).
     fn node_rotation(&self, b: usize, state: &DynamicState) -> Matrix3<f64> {
         match self.options.kinematics {
@@ -553,60 +573,11 @@ impl<'a> TransientSolver<'a> {
             Kinematics::Linear => Matrix3::identity(),
         }
     }
-
-    /// Symmetric mass of a block in (u̇, Ω): [[m I, −R s̃], [s̃ Rᵀ, J]].
-    fn material_mass(&self, b: usize, body: &NodeBody, state: &DynamicState) -> Matrix6<f64> {
-        let r = self.node_rotation(b, state);
-        let s0 = body.first_moment.cross_matrix();
-        let mut m = Matrix6::zeros();
-        m.fixed_view_mut::<3, 3>(0, 0)
-            .copy_from(&(Matrix3::identity() * body.mass));
-        m.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-r * s0));
-        m.fixed_view_mut::<3, 3>(3, 0)
-            .copy_from(&(s0 * r.transpose()));
-        m.fixed_view_mut::<3, 3>(3, 3).copy_from(&body.inertia);
-        m
-    }
-
-    /// Elastic strain energy of the configuration.
-    pub fn strain_energy(&self, state: &DynamicState) -> f64 {
-        let s = self.structure;
-        match self.options.kinematics {
-            Kinematics::Nonlinear => s
-                .linear
-                .element_nodes
-                .iter()
-                .zip(&s.elements)
-                .map(|(n, e)| {
-                    e.strain_energy(
-                        &state.configuration.nodes[n[0]],
-                        &state.configuration.nodes[n[1]],
-                    )
-                })
-                .sum(),
-            Kinematics::Linear => {
-                let q = self.linear_displacement(state);
-                let kq = s.linear.stiffness.as_ref() * faer::Mat::from_fn(q.len(), 1, |i, _| q[i]);
-                0.5 * (0..q.len()).map(|i| q[i] * kq[(i, 0)]).sum::<f64>()
-            }
-        }
-    }
 }
 
-fn linear_floor(s: &NonlinearStructure) -> f64 {
-    let k_max = s
-        .linear
-        .stiffness
-        .val()
-        .iter()
-        .fold(0.0_f64, |m, v| m.max(v.abs()));
-    let x_max = s
-        .linear
-        .positions
-        .iter()
-        .fold(1.0_f64, |m, x| m.max(x.amax()));
-    64.0 * f64::EPSILON * k_max * x_max
-}
+#[path = "dynamics_energy.rs"]
+mod energy;
+use energy::linear_floor;
 
 #[cfg(test)]
 #[path = "dynamics_tests.rs"]

@@ -93,7 +93,7 @@ fn dynamic_tangent_matches_finite_differences() {
     let mut next = state.clone();
     next.time += h;
     solver.place(&state, &theta, &mut next);
-    solver.kinematic_update(&state, &theta, &mut next, beta_p, gamma_p);
+    solver.kinematic_update(&state, &theta, &mut next);
     let lambdas = solver.rotation_jacobians(&state, &theta);
     let ext = ExternalLoads {
         case: case.clone(),
@@ -101,7 +101,7 @@ fn dynamic_tangent_matches_finite_differences() {
         tangent: Vec::new(),
     };
     let t = solver
-        .residual(&next, &ext, Some((beta_p, gamma_p, &lambdas)))
+        .residual(&next, &ext, Some((beta_p, gamma_p, &lambdas)), None)
         .tangent;
     let k = s.pattern().matrix(t.expect("tangent")).to_dense();
     let eps = 1e-7;
@@ -114,8 +114,8 @@ fn dynamic_tangent_matches_finite_differences() {
             let mut d = vec![0.0; n];
             d[j] = sign * eps;
             solver.correct(&state, &d, &mut trial, &mut th);
-            solver.kinematic_update(&state, &th, &mut trial, beta_p, gamma_p);
-            r[side] = solver.residual(&trial, &ext, None).r;
+            solver.kinematic_update(&state, &th, &mut trial);
+            r[side] = solver.residual(&trial, &ext, None, None).r;
         }
         for i in 0..n {
             let fd = (r[0][i] - r[1][i]) / (2.0 * eps);
