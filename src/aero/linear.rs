@@ -220,7 +220,7 @@ impl LinearAero {
         let jig = strips.jig_positions();
         for (k, (b, s)) in self.blocks.iter().zip(strips.strips()).enumerate() {
             let y = block_inputs(b, s, k, jig, state);
-            let o = b.reference + &b.matrix * y;
+            let o = b.reference + b.matrix * y;
             for (j, &node) in b.nodes.iter().enumerate() {
                 out.nodal[node] += o.fixed_rows::<6>(ROW_LOADS + 6 * j);
             }

@@ -39,6 +39,9 @@ type V3 = Vector3<f64>;
 /// Lag states per strip: Wagner z₁, z₂, then Küssner g₁, g₂.
 pub const LAG_STATES_PER_STRIP: usize = 4;
 
+/// Nodal loads and per strip the lag targets [α_in, α_g].
+pub type LoadsAndTargets = (Vec<Vector6<f64>>, Vec<[f64; 2]>);
+
 /// A two-term exponential indicial function 1 − Σ A_i e^(−b_i s) (R.T. Jones 1940).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Jones {
@@ -256,10 +259,10 @@ impl StripAero {
 
     /// Nonlinear mode with the lag states advanced in the same pass: each strip is evaluated
     /// with the lags of `state`, `advance(k, load)` returns its new lags z′, and the nodal loads
-    /// are those at z′. At fixed kinematics the lift is affine in the lags (C_L = slope·(…
-    /// + Σ aᵢzᵢ), along the lift direction at the quarter chord; the moment does not depend on
-    /// them), so the force at z′ is F + lift_dir·q·c·w·slope·Σ aᵢ(z′ᵢ − zᵢ): one evaluation
-    /// instead of two. The strip outputs and lag rates are those at the lags of `state`.
+    /// are those at z′. At fixed kinematics the lift is affine in the lags, C_L = slope·(c₀·α
+    /// plus Σ aᵢzᵢ), along the lift direction at the quarter chord, and the moment does not
+    /// depend on them, so the force at z′ is F + lift_dir·q·c·w·slope·Σ aᵢ(z′ᵢ − zᵢ): one
+    /// evaluation instead of two. The strip outputs and lag rates are those at the lags of `state`.
     pub fn evaluate_advancing_lags(
         &self,
         state: &AeroState,
@@ -302,7 +305,7 @@ impl StripAero {
     pub fn linear_loads_and_targets(
         &self,
         state: &AeroState,
-    ) -> Result<(Vec<Vector6<f64>>, Vec<[f64; 2]>), StripError> {
+    ) -> Result<LoadsAndTargets, StripError> {
         self.check(state)?;
         Ok(self.linear.loads_and_targets(&self.strips, state))
     }

@@ -366,7 +366,7 @@ impl<'a> TransientSolver<'a> {
         let exact_correction = o.kinematics == Kinematics::Linear
             && forcing.affine()
             && predictor == Predictor::ConstantAcceleration
-            && taken % LINEAR_CHECK_STEPS != 0;
+            && !taken.is_multiple_of(LINEAR_CHECK_STEPS);
         // … and then the damping forces are carried: C·Θ_pred and C·v_pred without a product.
         let carry = self.damping.filter(|_| exact_correction).map(|d| {
             let images = self.carried.borrow().images(d, state);
