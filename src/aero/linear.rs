@@ -99,6 +99,8 @@ pub struct DenseAeroOperator {
 #[derive(Debug, Clone, PartialEq)]
 pub struct LinearAero {
     blocks: Vec<StripBlock>,
+    /// Per strip the rows a time step needs — nodal loads, α_in, α_g — contiguous.
+    compact: Vec<CompactBlock>,
     controls: usize,
     nodes: usize,
 }
@@ -111,7 +113,7 @@ impl LinearAero {
         controls: &[f64],
     ) -> Self {
         let jig = strips.jig_motion();
-        let blocks = strips
+        let blocks: Vec<StripBlock> = strips
             .strips()
             .iter()
             .map(|s| {
@@ -119,8 +121,10 @@ impl LinearAero {
                 strip_block(s, &jig, flight, options, control)
             })
             .collect();
+        let compact = blocks.iter().map(CompactBlock::new).collect();
         LinearAero {
             blocks,
+            compact,
             controls: controls.len(),
             nodes: strips.node_count(),
         }
@@ -205,7 +209,7 @@ impl LinearAero {
         d
     }
 
-    /// The linear-mode loads of a checked state.
+    /// The linear-mode loads of a checked state: per strip out = reference + B·y.
     pub(crate) fn evaluate(&self, strips: &AeroStrips, state: &AeroState) -> AeroLoads {
         let n = self.blocks.len();
         let mut out = AeroLoads {
@@ -215,26 +219,7 @@ impl LinearAero {
         };
         let jig = strips.jig_positions();
         for (k, (b, s)) in self.blocks.iter().zip(strips.strips()).enumerate() {
-            let inputs = strip_inputs(s, k, state);
-            let mut y = SVector::<f64, COLS>::zeros();
-            for (j, &node) in b.nodes.iter().enumerate() {
-                let m = &state.nodes[node];
-                let a = state.accelerations.map(|a| a[node]).unwrap_or_default();
-                let blocks = [
-                    (COL_DISPLACEMENT, m.x - jig[node], log_so3(&m.r)),
-                    (COL_VELOCITY, m.v, m.omega),
-                    (COL_ACCELERATION, a.linear, a.angular),
-                ];
-                for (col, lin, ang) in blocks {
-                    y.fixed_rows_mut::<3>(col + 6 * j).copy_from(&lin);
-                    y.fixed_rows_mut::<3>(col + 6 * j + 3).copy_from(&ang);
-                }
-            }
-            for i in 0..4 {
-                y[COL_LAG + i] = inputs.lag[i] - b.reference_lag[i];
-            }
-            y.fixed_rows_mut::<3>(COL_GUST).copy_from(&inputs.gust);
-            y[COL_CONTROL] = inputs.control - b.reference_control;
+            let y = block_inputs(b, s, k, jig, state);
             let o = b.reference + b.matrix * y;
             for (j, &node) in b.nodes.iter().enumerate() {
                 out.nodal[node] += o.fixed_rows::<6>(ROW_LOADS + 6 * j);
@@ -256,6 +241,97 @@ impl LinearAero {
         }
         out
     }
+
+    /// Only the rows α_in and α_g of [`LinearAero::evaluate`] (the targets of the lag states),
+    /// per strip, of a checked state.
+    pub(crate) fn lag_targets(&self, strips: &AeroStrips, state: &AeroState) -> Vec<[f64; 2]> {
+        let jig = strips.jig_positions();
+        let parts = self.blocks.iter().zip(&self.compact).zip(strips.strips());
+        parts
+            .enumerate()
+            .map(|(k, ((b, c), s))| {
+                let y = block_inputs(b, s, k, jig, state);
+                let o = c.targets_reference + c.targets * y;
+                [o[0], o[1]]
+            })
+            .collect()
+    }
+
+    /// The nodal loads and the lag targets [α_in, α_g] of [`LinearAero::evaluate`] alone, from
+    /// the compact rows (the same products, so the same numbers).
+    pub(crate) fn loads_and_targets(
+        &self,
+        strips: &AeroStrips,
+        state: &AeroState,
+    ) -> (Vec<Vector6<f64>>, Vec<[f64; 2]>) {
+        let jig = strips.jig_positions();
+        let mut nodal = vec![Vector6::zeros(); self.nodes];
+        let mut targets = Vec::with_capacity(self.blocks.len());
+        let parts = self.blocks.iter().zip(&self.compact).zip(strips.strips());
+        for (k, ((b, c), s)) in parts.enumerate() {
+            let y = block_inputs(b, s, k, jig, state);
+            let o = c.loads_reference + c.loads * y;
+            for (j, &node) in b.nodes.iter().enumerate() {
+                nodal[node] += o.fixed_rows::<6>(6 * j);
+            }
+            let t = c.targets_reference + c.targets * y;
+            targets.push([t[0], t[1]]);
+        }
+        (nodal, targets)
+    }
+}
+
+/// The rows of a strip block one time step needs.
+#[derive(Debug, Clone, PartialEq)]
+struct CompactBlock {
+    loads: SMatrix<f64, 12, COLS>,
+    loads_reference: SVector<f64, 12>,
+    /// Rows α_in, α_g.
+    targets: SMatrix<f64, 2, COLS>,
+    targets_reference: SVector<f64, 2>,
+}
+
+impl CompactBlock {
+    fn new(b: &StripBlock) -> Self {
+        let rows = [ROW_INCIDENCE, ROW_GUST_ANGLE];
+        CompactBlock {
+            loads: b.matrix.fixed_rows::<12>(ROW_LOADS).into_owned(),
+            loads_reference: b.reference.fixed_rows::<12>(ROW_LOADS).into_owned(),
+            targets: SMatrix::from_fn(|i, j| b.matrix[(rows[i], j)]),
+            targets_reference: SVector::from_fn(|i, _| b.reference[rows[i]]),
+        }
+    }
+}
+
+/// The input vector y of strip `k` (layout in the module documentation).
+fn block_inputs(
+    b: &StripBlock,
+    s: &AeroStrip,
+    k: usize,
+    jig: &[V3],
+    state: &AeroState,
+) -> SVector<f64, COLS> {
+    let inputs = strip_inputs(s, k, state);
+    let mut y = SVector::<f64, COLS>::zeros();
+    for (j, &node) in b.nodes.iter().enumerate() {
+        let m = &state.nodes[node];
+        let a = state.accelerations.map(|a| a[node]).unwrap_or_default();
+        let blocks = [
+            (COL_DISPLACEMENT, m.x - jig[node], log_so3(&m.r)),
+            (COL_VELOCITY, m.v, m.omega),
+            (COL_ACCELERATION, a.linear, a.angular),
+        ];
+        for (col, lin, ang) in blocks {
+            y.fixed_rows_mut::<3>(col + 6 * j).copy_from(&lin);
+            y.fixed_rows_mut::<3>(col + 6 * j + 3).copy_from(&ang);
+        }
+    }
+    for i in 0..4 {
+        y[COL_LAG + i] = inputs.lag[i] - b.reference_lag[i];
+    }
+    y.fixed_rows_mut::<3>(COL_GUST).copy_from(&inputs.gust);
+    y[COL_CONTROL] = inputs.control - b.reference_control;
+    y
 }
 
 fn skew(v: &V3) -> Matrix3<f64> {

@@ -11,6 +11,7 @@ use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
 use super::configuration::Configuration;
 use super::damping::ModalDamping;
+use super::damping_carry::CarriedDamping;
 use super::inertia::{nonlinear_inertia, solve_massive};
 use super::iteration_matrix::IterationFactor;
 use super::nonlinear::{FailureReason, LoadCase, NonlinearError, NonlinearStructure};
@@ -22,8 +23,30 @@ use super::transient::{
 };
 
 /// Nonlinear runs refactorise the iteration matrix at the first iteration of a step once it is
-/// this many steps old (and on every iteration after the fourth of a step).
+/// this many steps old …
 const REFACTOR_STEPS: usize = 4;
+
+/// … and on every iteration after this many of a step, or after the fourth unless the observed
+/// contraction reaches the force tolerance by this iteration. Iterations that contract well
+/// keep the factor: their rate is set by the damping the sparse matrix leaves out, not by its
+/// age, so a new factor there costs without saving iterations.
+const SLOW_ITERATIONS: usize = 6;
+
+/// Margin on the predicted norm: the contraction of modified Newton can slow down.
+const CONTRACTION_MARGIN: f64 = 0.1;
+
+/// Whether a norm (‖r‖ or ‖δ‖) contracting at its last observed rate ρ = n_{k−1}/n_{k−2}
+/// reaches `target` by iterate `SLOW_ITERATIONS` with the margin:
+/// n_{k−1}·ρ^(SLOW_ITERATIONS − k + 1) ≤ margin·target.
+fn contracting_in_time(norms: [f64; 2], target: f64, it: usize) -> bool {
+    let rho = norms[1] / norms[0];
+    let left = SLOW_ITERATIONS.saturating_sub(it) as i32 + 1;
+    rho < 1.0 && norms[1] * rho.powi(left) <= CONTRACTION_MARGIN * target
+}
+
+/// Linear runs with affine forcing accept one exact correction per step without evaluating the
+/// corrected state, and evaluate it (the residual check) on every this many steps.
+const LINEAR_CHECK_STEPS: usize = 16;
 
 /// How the first iterate of a step is guessed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -54,6 +77,10 @@ pub struct TransientSolver<'a> {
     factor_age: std::cell::Cell<usize>,
     /// The current factorisation of the iteration matrix (modified Newton).
     factor: std::cell::RefCell<Option<IterationFactor>>,
+    /// Steps taken (the residual-check cadence of exact linear corrections).
+    steps_taken: std::cell::Cell<usize>,
+    /// Damping forces carried through linear steps.
+    carried: std::cell::RefCell<CarriedDamping>,
     damping: Option<&'a ModalDamping>,
     bodies: Vec<NodeBody>,
     options: TransientOptions,
@@ -71,6 +98,8 @@ impl<'a> TransientSolver<'a> {
             linear_floor: linear_floor(structure),
             factor: std::cell::RefCell::new(None),
             factor_age: std::cell::Cell::new(0),
+            steps_taken: std::cell::Cell::new(0),
+            carried: std::cell::RefCell::new(CarriedDamping::default()),
             damping,
             bodies: structure.linear.independent_bodies(),
             options,
@@ -110,7 +139,7 @@ impl<'a> TransientSolver<'a> {
             tangent: false,
         };
         let loads = forcing.loads(&state, &state, at_rest);
-        let r = self.residual(&state, &loads, None).r;
+        let r = self.residual(&state, &loads, None, None).r;
         for (b, body) in self.bodies.iter().enumerate() {
             // Spatial block mass = diag(I, R)·(symmetric material form).
             let m = self.material_mass(b, body, &state);
@@ -143,12 +172,14 @@ impl<'a> TransientSolver<'a> {
     }
 
     /// Residual r = f_int − f_ext + f_inertia + f_damping, and tangent values when
-    /// `coefficients` = (β′, γ′, Λ per block) are given.
+    /// `coefficients` = (β′, γ′, Λ per block) are given; `damping_force` is f_damping when
+    /// already known (carried through a linear step).
     fn residual(
         &self,
         state: &DynamicState,
         loads: &ExternalLoads,
         coefficients: Option<(f64, f64, &[Matrix3<f64>])>,
+        damping_force: Option<&[f64]>,
     ) -> DynamicResidual {
         let s = &self.structure;
         let lambda = loads.lambda;
@@ -205,7 +236,11 @@ impl<'a> TransientSolver<'a> {
                 pattern.add(t, 6 * b, 6 * b, &k);
             }
         }
-        if let Some(d) = self.damping {
+        if let Some(fd) = damping_force {
+            for (ri, f) in r.iter_mut().zip(fd) {
+                *ri += f;
+            }
+        } else if let Some(d) = self.damping {
             let (positions, spatial) = self.spatial_velocity(state);
             let fd = d.force(
                 &positions,
@@ -310,12 +345,12 @@ impl<'a> TransientSolver<'a> {
             Predictor::ConstantVelocity => (0..6 * blocks).map(|i| h * state.velocity[i]).collect(),
             Predictor::ConstantAcceleration => (0..6 * blocks)
                 .map(|i| {
-                    let a = (state.acceleration[i]
-                        - sc.alpha_m * state.algorithmic_acceleration[i])
-                        / (1.0 - sc.alpha_m);
-                    h * state.velocity[i]
-                        + h * h
-                            * ((0.5 - sc.beta) * state.algorithmic_acceleration[i] + sc.beta * a)
+                    sc.predicted_increment(
+                        h,
+                        state.velocity[i],
+                        state.algorithmic_acceleration[i],
+                        state.acceleration[i],
+                    )
                 })
                 .collect(),
         };
@@ -323,16 +358,42 @@ impl<'a> TransientSolver<'a> {
         next.time = state.time + h;
         self.place(state, &theta, &mut next);
         let mut theta = theta;
+        // Linear kinematics with affine loads: the residual is affine in Θ and the iteration
+        // matrix is its exact Jacobian, so r(Θ₀ + δ) = r(Θ₀) + S·δ = 0 up to round-off and the
+        // first correction is accepted unevaluated, except on checked steps.
+        let taken = self.steps_taken.get();
+        self.steps_taken.set(taken + 1);
+        let exact_correction = o.kinematics == Kinematics::Linear
+            && forcing.affine()
+            && predictor == Predictor::ConstantAcceleration
+            && !taken.is_multiple_of(LINEAR_CHECK_STEPS);
+        // … and then the damping forces are carried: C·Θ_pred and C·v_pred without a product.
+        let carry = self.damping.filter(|_| exact_correction).map(|d| {
+            let images = self.carried.borrow().images(d, state);
+            let c_theta = images.predicted_increment(&sc, h);
+            let c_velocity = images.advance(&sc, h, &c_theta).velocity;
+            (images, c_theta, c_velocity)
+        });
+        // Residual norms of the last two iterates (their ratio is the observed contraction).
+        let mut norms = [f64::NAN; 2];
+        // The force tolerance of the last iterate; the same for the corrections ‖δ‖.
+        let mut target = f64::NAN;
+        let (mut corrections, mut correction_target) = ([f64::NAN; 2], f64::NAN);
         for it in 1..=o.max_iterations {
-            self.kinematic_update(state, &theta, &mut next, beta_p, gamma_p);
+            self.kinematic_update(state, &theta, &mut next);
             let lambdas = self.rotation_jacobians(state, &theta);
             // Modified Newton: the linear kinematics keep one factorisation for the whole run
-            // (constant iteration matrix); the nonlinear one refactorises at the start of each
-            // step and on every iteration once convergence is slow.
+            // (constant iteration matrix); the nonlinear one refactorises at the start of a step
+            // once the factor is REFACTOR_STEPS old, and on every iteration once convergence is
+            // slow.
             let age = self.factor_age.get();
             let refactor = self.factor.borrow().is_none()
                 || (o.kinematics == Kinematics::Nonlinear
-                    && ((it == 1 && age >= REFACTOR_STEPS) || it > 4));
+                    && ((it == 1 && age >= REFACTOR_STEPS)
+                        || it > SLOW_ITERATIONS
+                        || (it > 4
+                            && !(contracting_in_time(norms, target, it)
+                                && contracting_in_time(corrections, correction_target, it)))));
             let DynamicResidual {
                 r,
                 tangent,
@@ -347,12 +408,15 @@ impl<'a> TransientSolver<'a> {
                 };
                 let loads = forcing.loads(state, &next, c);
                 let coefficients = refactor.then_some((beta_p, gamma_p, lambdas.as_slice()));
-                self.residual(&next, &loads, coefficients)
+                let damping_force = carry.as_ref().filter(|_| it == 1).map(|c| c.2.as_slice());
+                self.residual(&next, &loads, coefficients, damping_force)
             };
             let norm = r.iter().map(|x| x * x).sum::<f64>().sqrt();
             if !norm.is_finite() {
                 return Err(fail(FailureReason::NotFinite));
             }
+            norms = [norms[1], norm];
+            target = (o.force_tolerance * scale).max(floor);
             if refactor {
                 self.factor_age.set(0);
                 let values = tangent.ok_or_else(|| fail(FailureReason::SingularTangent))?;
@@ -371,12 +435,14 @@ impl<'a> TransientSolver<'a> {
                 .as_ref()
                 .ok_or_else(|| fail(FailureReason::SingularTangent))?;
             let neg: Vec<f64> = r.iter().map(|x| -x).collect();
-            let delta = lu
-                .solve(&neg)
+            let (delta, c_delta) = lu
+                .solve_with_damping(&neg)
                 .ok_or_else(|| fail(FailureReason::SingularTangent))?;
             drop(guard);
             let dn = delta.iter().map(|x| x * x).sum::<f64>().sqrt();
             let tn = theta.iter().map(|x| x * x).sum::<f64>().sqrt();
+            corrections = [corrections[1], dn];
+            correction_target = o.displacement_tolerance * (1.0 + tn);
             // Converged at this iterate: its residual is small and so is the correction it
             // asks for. The iterate itself is accepted — the state whose residual was checked
             // and whose loads the forcing evaluated last.
@@ -384,6 +450,7 @@ impl<'a> TransientSolver<'a> {
                 && dn <= o.displacement_tolerance * (1.0 + tn)
             {
                 forcing.accept(&next);
+                self.carried.borrow_mut().set(&next, None);
                 self.factor_age.set(self.factor_age.get() + 1);
                 let report = StepReport {
                     iterations: it,
@@ -394,6 +461,22 @@ impl<'a> TransientSolver<'a> {
             self.correct(state, &delta, &mut next, &mut theta);
             if !next.configuration.is_finite() {
                 return Err(fail(FailureReason::NotFinite));
+            }
+            if exact_correction && it == 1 {
+                self.kinematic_update(state, &theta, &mut next);
+                forcing.accept(&next);
+                let images = carry.zip(c_delta).map(|((images, c_theta, _), c_delta)| {
+                    let c_theta: Vec<f64> =
+                        c_theta.iter().zip(&c_delta).map(|(a, b)| a + b).collect();
+                    images.advance(&sc, h, &c_theta)
+                });
+                self.carried.borrow_mut().set(&next, images);
+                self.factor_age.set(self.factor_age.get() + 1);
+                let report = StepReport {
+                    iterations: it,
+                    residual_norm: f64::NAN,
+                };
+                return Ok((next, report));
             }
         }
         Err(fail(FailureReason::MaxIterations))
@@ -465,40 +548,20 @@ impl<'a> TransientSolver<'a> {
     }
 
     /// Newmark/α relations: accelerations and velocities at n+1 from Θ.
-    fn kinematic_update(
-        &self,
-        state: &DynamicState,
-        theta: &[f64],
-        next: &mut DynamicState,
-        _beta_p: f64,
-        _gamma_p: f64,
-    ) {
+    fn kinematic_update(&self, state: &DynamicState, theta: &[f64], next: &mut DynamicState) {
         let (h, sc) = (self.options.step, self.options.scheme);
         for (i, th) in theta.iter().enumerate() {
-            let a = (th
-                - h * state.velocity[i]
-                - h * h * (0.5 - sc.beta) * state.algorithmic_acceleration[i])
-                / (h * h * sc.beta);
-            next.algorithmic_acceleration[i] = a;
-            next.velocity[i] = state.velocity[i]
-                + h * ((1.0 - sc.gamma) * state.algorithmic_acceleration[i] + sc.gamma * a);
-            next.acceleration[i] = ((1.0 - sc.alpha_m) * a
-                + sc.alpha_m * state.algorithmic_acceleration[i]
-                - sc.alpha_f * state.acceleration[i])
-                / (1.0 - sc.alpha_f);
+            let (v, a_alg, a) = sc.advance(
+                h,
+                *th,
+                state.velocity[i],
+                state.algorithmic_acceleration[i],
+                state.acceleration[i],
+            );
+            next.velocity[i] = v;
+            next.algorithmic_acceleration[i] = a_alg;
+            next.acceleration[i] = a;
         }
-    }
-
-    /// Kinetic energy ½Σ(m|u̇|² + 2u̇·R(Ω×s) + ΩᵀJΩ) of the node bodies.
-    pub fn kinetic_energy(&self, state: &DynamicState) -> f64 {
-        self.bodies
-            .iter()
-            .enumerate()
-            .map(|(b, body)| {
-                let v = Vector6::from_column_slice(&state.velocity[6 * b..6 * b + 6]);
-                0.5 * (v.transpose() * self.material_mass(b, body, state) * v)[0]
-            })
-            .sum()
     }
 
     /// Rotation of a block's node (identity for linear kinematics).
@@ -510,60 +573,11 @@ impl<'a> TransientSolver<'a> {
             Kinematics::Linear => Matrix3::identity(),
         }
     }
-
-    /// Symmetric mass of a block in (u̇, Ω): [[m I, −R s̃], [s̃ Rᵀ, J]].
-    fn material_mass(&self, b: usize, body: &NodeBody, state: &DynamicState) -> Matrix6<f64> {
-        let r = self.node_rotation(b, state);
-        let s0 = body.first_moment.cross_matrix();
-        let mut m = Matrix6::zeros();
-        m.fixed_view_mut::<3, 3>(0, 0)
-            .copy_from(&(Matrix3::identity() * body.mass));
-        m.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-r * s0));
-        m.fixed_view_mut::<3, 3>(3, 0)
-            .copy_from(&(s0 * r.transpose()));
-        m.fixed_view_mut::<3, 3>(3, 3).copy_from(&body.inertia);
-        m
-    }
-
-    /// Elastic strain energy of the configuration.
-    pub fn strain_energy(&self, state: &DynamicState) -> f64 {
-        let s = self.structure;
-        match self.options.kinematics {
-            Kinematics::Nonlinear => s
-                .linear
-                .element_nodes
-                .iter()
-                .zip(&s.elements)
-                .map(|(n, e)| {
-                    e.strain_energy(
-                        &state.configuration.nodes[n[0]],
-                        &state.configuration.nodes[n[1]],
-                    )
-                })
-                .sum(),
-            Kinematics::Linear => {
-                let q = self.linear_displacement(state);
-                let kq = s.linear.stiffness.as_ref() * faer::Mat::from_fn(q.len(), 1, |i, _| q[i]);
-                0.5 * (0..q.len()).map(|i| q[i] * kq[(i, 0)]).sum::<f64>()
-            }
-        }
-    }
 }
 
-fn linear_floor(s: &NonlinearStructure) -> f64 {
-    let k_max = s
-        .linear
-        .stiffness
-        .val()
-        .iter()
-        .fold(0.0_f64, |m, v| m.max(v.abs()));
-    let x_max = s
-        .linear
-        .positions
-        .iter()
-        .fold(1.0_f64, |m, x| m.max(x.amax()));
-    64.0 * f64::EPSILON * k_max * x_max
-}
+#[path = "dynamics_energy.rs"]
+mod energy;
+use energy::linear_floor;
 
 #[cfg(test)]
 #[path = "dynamics_tests.rs"]

@@ -40,6 +40,25 @@ impl GeneralizedAlpha {
     }
 }
 
+impl GeneralizedAlpha {
+    /// Constant-acceleration predictor of one component: Θ = h·v + h²((½ − β)·a_alg + β·â)
+    /// with â = (a − α_m·a_alg)/(1 − α_m).
+    pub fn predicted_increment(&self, h: f64, v: f64, a_alg: f64, a: f64) -> f64 {
+        let a_hat = (a - self.alpha_m * a_alg) / (1.0 - self.alpha_m);
+        h * v + h * h * ((0.5 - self.beta) * a_alg + self.beta * a_hat)
+    }
+
+    /// Newmark/α relations of one component: (v, a_alg, a) at n+1 from the increment Θ and
+    /// the values (v, a_alg, a) at n. Linear, so it maps C·(…) to C·(…) as well.
+    pub fn advance(&self, h: f64, theta: f64, v: f64, a_alg: f64, a: f64) -> (f64, f64, f64) {
+        let next_alg = (theta - h * v - h * h * (0.5 - self.beta) * a_alg) / (h * h * self.beta);
+        let next_v = v + h * ((1.0 - self.gamma) * a_alg + self.gamma * next_alg);
+        let next_a = ((1.0 - self.alpha_m) * next_alg + self.alpha_m * a_alg - self.alpha_f * a)
+            / (1.0 - self.alpha_f);
+        (next_v, next_alg, next_a)
+    }
+}
+
 /// Time-integration settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TransientOptions {
@@ -84,6 +103,8 @@ pub struct DynamicState {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StepReport {
     pub iterations: usize,
+    /// ‖r‖ at the accepted iterate; NaN when the step was accepted without evaluating it (an
+    /// exact linear correction, see [`Forcing::affine`]).
     pub residual_norm: f64,
 }
 
@@ -118,6 +139,14 @@ pub trait Forcing {
         c: IterationCoefficients,
     ) -> ExternalLoads;
     fn accept(&mut self, _state: &DynamicState) {}
+    /// Whether the loads are affine in the motion (positions, rotations, velocities and
+    /// accelerations) with the load tangent as their exact derivative. With linear kinematics the
+    /// residual is then affine in Θ with the iteration matrix as its Jacobian, so one Newton
+    /// correction solves a step up to round-off and the corrected state may be accepted without
+    /// evaluating it again (`accept` is then called on a state `loads` has not seen).
+    fn affine(&self) -> bool {
+        false
+    }
 }
 
 /// A load case scaled by an amplitude that varies in time.
@@ -138,5 +167,10 @@ impl Forcing for LoadHistory<'_> {
             lambda: (self.amplitude)(state.time),
             tangent: Vec::new(),
         }
+    }
+
+    /// The loads do not depend on the motion at all.
+    fn affine(&self) -> bool {
+        true
     }
 }
