@@ -255,9 +255,9 @@ pub fn gust_response(
             });
         }
         iterations += report.iterations;
-        // Steps accepted by an exact linear correction report NaN (not evaluated).
-        if !report.residual_norm.is_nan() {
-            worst = worst.max(report.residual_norm);
+        // Steps accepted by an exact linear correction report no residual (not evaluated).
+        if let Some(norm) = report.residual_norm {
+            worst = worst.max(norm);
         }
         state = next;
         times.push(state.time);

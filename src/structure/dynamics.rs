@@ -454,7 +454,7 @@ impl<'a> TransientSolver<'a> {
                 self.factor_age.set(self.factor_age.get() + 1);
                 let report = StepReport {
                     iterations: it,
-                    residual_norm: norm,
+                    residual_norm: Some(norm),
                 };
                 return Ok((next, report));
             }
@@ -474,7 +474,7 @@ impl<'a> TransientSolver<'a> {
                 self.factor_age.set(self.factor_age.get() + 1);
                 let report = StepReport {
                     iterations: it,
-                    residual_norm: f64::NAN,
+                    residual_norm: None,
                 };
                 return Ok((next, report));
             }

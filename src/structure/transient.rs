@@ -103,9 +103,9 @@ pub struct DynamicState {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StepReport {
     pub iterations: usize,
-    /// ‖r‖ at the accepted iterate; NaN when the step was accepted without evaluating it (an
+    /// ‖r‖ at the accepted iterate; `None` when the step was accepted without evaluating it (an
     /// exact linear correction, see [`Forcing::affine`]).
-    pub residual_norm: f64,
+    pub residual_norm: Option<f64>,
 }
 
 /// External loads of one Newton iterate: a load case at a load factor, and the tangent of the
