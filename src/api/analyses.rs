@@ -23,24 +23,27 @@ pub async fn resolve_model(
     s: &AppState,
     tenant: &Tenant,
     source: ModelSource,
-) -> ApiResult<(ModelRow, StickModel)> {
-    let row = match source {
+) -> ApiResult<ModelRow> {
+    match source {
         ModelSource::Path(id) => s
             .store
             .model(&tenant.id, &id)
             .await?
-            .ok_or_else(|| ApiError::not_found("model", &id).at("$.model"))?,
-        ModelSource::Inline(model) => store_model(s, &tenant.id, *model).await?.0,
-    };
+            .ok_or_else(|| ApiError::not_found("model", &id).at("$.model")),
+        ModelSource::Inline(model) => Ok(store_model(s, &tenant.id, *model).await?.0),
+    }
+}
+
+/// The canonical document of a stored model, parsed.
+pub async fn stored_model(s: &AppState, row: &ModelRow) -> ApiResult<StickModel> {
     let document = s
         .store
         .document(&row.content_hash)
         .await?
         .ok_or_else(|| ApiError::internal("the model's document is missing"))?;
-    let model = blocking(move || StickModel::from_json_str(&document))
+    blocking(move || StickModel::from_json_str(&document))
         .await?
-        .map_err(|e| ApiError::internal(format!("stored model unreadable: {e}")))?;
-    Ok((row, model))
+        .map_err(|e| ApiError::internal(format!("stored model unreadable: {e}")))
 }
 
 pub fn quota_error(q: QuotaExceeded) -> ApiError {
@@ -59,7 +62,7 @@ pub async fn submit(
     Caller(tenant): Caller,
     JsonBody(request): JsonBody<AnalysisRequest>,
 ) -> ApiResult<impl IntoResponse> {
-    let (row, model) = resolve_model(&s, &tenant, request.model.clone()).await?;
+    let row = resolve_model(&s, &tenant, request.model.clone()).await?;
     let limits = s.limits.submission;
     let hash = row.content_hash.clone();
     let accepted = AnalysisRequest {
@@ -67,7 +70,7 @@ pub async fn submit(
         ..request
     };
     let r = accepted.clone();
-    let runs = blocking(move || analysis_runs(&r, &model, &hash, &limits)).await??;
+    let runs = blocking(move || analysis_runs(&r, &hash, &limits)).await??;
     let new = crate::store::NewAnalysis {
         model_id: row.id.clone(),
         request: serde_json::to_string(&accepted).unwrap_or_default(),

@@ -15,7 +15,7 @@ use serde::Deserialize;
 use serde_json::{Value, json};
 
 use super::AppState;
-use super::analyses::{quota_error, resolve_model};
+use super::analyses::{quota_error, resolve_model, stored_model};
 use super::error::{ApiError, ApiResult};
 use super::extract::{Caller, JsonBody, QueryParams, page, status_filter};
 use super::models::blocking;
@@ -29,7 +29,8 @@ pub async fn submit(
     Caller(tenant): Caller,
     JsonBody(definition): JsonBody<StudyDefinition>,
 ) -> ApiResult<impl IntoResponse> {
-    let (row, model) = resolve_model(&s, &tenant, definition.model.clone()).await?;
+    let row = resolve_model(&s, &tenant, definition.model.clone()).await?;
+    let model = stored_model(&s, &row).await?;
     let accepted = StudyDefinition {
         model: ModelSource::Path(row.id.clone()),
         ..definition

@@ -1,6 +1,6 @@
 //! What one queued run is: a canonical model (by content hash) under one flight condition,
-//! gust, set of solver options and kinematics. The run key is the SHA-256 of the canonical
-//! analysis document (`study::canonical_analysis`), so identical analyses are computed once.
+//! gust, set of solver options and kinematics. The run key is the SHA-256 of the code version, the model's content hash and the specification, so identical analyses are
+//! computed once (the hash stands for the model: no second serialisation of it per analysis).
 
 use serde::{Deserialize, Serialize};
 
@@ -8,7 +8,7 @@ use crate::analysis::{AnalysisOptions, FlightSpec, GustSpec};
 use crate::model::StickModel;
 use crate::store::{NewRun, sha256_hex};
 use crate::structure::Kinematics;
-use crate::study::canonical_analysis;
+use crate::study::CODE_VERSION;
 
 /// The specification a worker reads from the queue (the model travels by hash).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -39,19 +39,13 @@ impl CanonicalModel {
     }
 }
 
-/// The queue row of `spec` on `model`.
-pub fn new_run(model: &StickModel, model_hash: &str, spec: &RunSpec) -> NewRun {
-    let canonical = canonical_analysis(
-        model,
-        &spec.flight,
-        &spec.gust,
-        &spec.options,
-        spec.kinematics,
-    );
+/// The queue row of `spec` on the model with content hash `model_hash`.
+pub fn new_run(model_hash: &str, spec: &RunSpec) -> NewRun {
+    let text = serde_json::to_string(spec).unwrap_or_default();
     NewRun {
-        key: sha256_hex(canonical.as_bytes()),
+        key: sha256_hex(format!("{CODE_VERSION}|{model_hash}|{text}").as_bytes()),
         model_hash: model_hash.to_string(),
-        spec: serde_json::to_string(spec).unwrap_or_default(),
+        spec: text,
         kinematics: kinematics_name(spec.kinematics).to_string(),
     }
 }

@@ -178,10 +178,9 @@ fn check_steps(
     Ok(())
 }
 
-/// The runs of an analysis request on a stored baseline model (SI, valid).
+/// The runs of an analysis request on the stored model with content hash `model_hash`.
 pub fn analysis_runs(
     request: &AnalysisRequest,
-    model: &StickModel,
     model_hash: &str,
     limits: &SubmissionLimits,
 ) -> Result<Vec<NewRun>, SubmissionError> {
@@ -212,7 +211,6 @@ pub fn analysis_runs(
         .iter()
         .map(|&kinematics| {
             new_run(
-                model,
                 model_hash,
                 &RunSpec {
                     flight: request.flight,
@@ -259,17 +257,13 @@ pub fn study_runs(
         .iter()
         .enumerate()
         .map(|(i, a)| {
-            let doc = &documents[a.design_point];
             let spec = RunSpec {
                 flight: planned.flight,
                 gust: planned.gusts[a.gust].spec,
                 options: planned.options,
                 kinematics: a.kinematics,
             };
-            (
-                i as i64,
-                new_run(&planned.models[a.design_point], &doc.hash, &spec),
-            )
+            (i as i64, new_run(&documents[a.design_point].hash, &spec))
         })
         .collect();
     let names: BTreeMap<String, ()> = study

@@ -20,7 +20,7 @@ pub use delta::{DesignDelta, Parameter, SectionProperty, names};
 pub use error::DeltaError;
 pub use plan::{
     CODE_VERSION, DesignPoint, KINEMATICS, Member, ParameterPlan, PlannedAnalysis, StudyPlan,
-    canonical_analysis, fnv1a_64, plan,
+    fnv1a_64, plan,
 };
 pub use results::{
     DesignPointResult, GoverningPeak, GustPeaks, ParameterResult, PeakChange, PeakPair, PeaksError,

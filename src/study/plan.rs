@@ -184,7 +184,7 @@ impl StudyPlan {
 }
 
 /// The canonical document of one analysis (`model` in SI): the content that identifies it.
-pub fn canonical_analysis(
+fn canonical_analysis(
     model: &StickModel,
     flight: &FlightSpec,
     gust: &crate::analysis::GustSpec,
