@@ -121,6 +121,24 @@ impl<'a> AeroForcing<'a> {
         (lag, rate)
     }
 
+    /// Runs `f` on the strip inputs of `state`: node motions, the gust at the leading edges,
+    /// the current lag states and controls.
+    fn with_probe<R>(
+        &self,
+        state: &DynamicState,
+        f: impl FnOnce(&AeroState) -> Result<R, StripError>,
+    ) -> Result<R, StripError> {
+        let (motions, accelerations) = self.system.node_motions(state, self.kinematics);
+        let gust = self.gust_velocities(&motions, state.time)?;
+        f(&AeroState {
+            nodes: &motions,
+            accelerations: Some(&accelerations),
+            lag: &self.lag,
+            gust: &gust,
+            controls: &self.controls,
+        })
+    }
+
     /// Gust velocities at the strips' leading edges (jig positions in linear runs).
     fn gust_velocities(
         &self,
@@ -142,16 +160,7 @@ impl<'a> AeroForcing<'a> {
         h: f64,
     ) -> Result<(Vec<f64>, Vec<f64>), StripError> {
         let aero = &self.system.aero;
-        let (motions, accelerations) = self.system.node_motions(state, self.kinematics);
-        let gust = self.gust_velocities(&motions, state.time)?;
-        let probe = AeroState {
-            nodes: &motions,
-            accelerations: Some(&accelerations),
-            lag: &self.lag,
-            gust: &gust,
-            controls: &self.controls,
-        };
-        let targets = aero.linear_lag_targets(&probe)?;
+        let targets = self.with_probe(state, |probe| aero.linear_lag_targets(probe))?;
         let speeds = aero.linear().blocks().iter().map(|b| b.reference_airspeed);
         Ok(self.advance_lags(targets.into_iter().zip(speeds), h))
     }
@@ -159,30 +168,24 @@ impl<'a> AeroForcing<'a> {
     /// Nodal strip loads, the lag states at the end of a step of size h, and their rates.
     fn evaluate_step(&self, state: &DynamicState, h: f64) -> Result<StripStep, StripError> {
         let aero = &self.system.aero;
-        let (motions, accelerations) = self.system.node_motions(state, self.kinematics);
-        let gust = self.gust_velocities(&motions, state.time)?;
-        let probe = AeroState {
-            nodes: &motions,
-            accelerations: Some(&accelerations),
-            lag: &self.lag,
-            gust: &gust,
-            controls: &self.controls,
-        };
         if self.kinematics == Kinematics::Nonlinear {
             // One pass: the loads at the advanced lags (affine in them at fixed kinematics).
             let (mut lag, mut rate) = (self.lag.clone(), vec![0.0; self.lag.len()]);
-            let nodal = aero
-                .evaluate_advancing_lags(&probe, &mut |k, strip| {
-                    let target = [strip.incidence, strip.gust_angle];
-                    let (l, r) = self.advance_strip(k, target, strip.airspeed, h);
-                    lag[4 * k..4 * k + 4].copy_from_slice(&l);
-                    rate[4 * k..4 * k + 4].copy_from_slice(&r);
-                    l
+            let nodal = self
+                .with_probe(state, |probe| {
+                    aero.evaluate_advancing_lags(probe, &mut |k, strip| {
+                        let target = [strip.incidence, strip.gust_angle];
+                        let (l, r) = self.advance_strip(k, target, strip.airspeed, h);
+                        lag[4 * k..4 * k + 4].copy_from_slice(&l);
+                        rate[4 * k..4 * k + 4].copy_from_slice(&r);
+                        l
+                    })
                 })?
                 .nodal;
             return Ok(StripStep { nodal, lag, rate });
         }
-        let (mut nodal, targets) = aero.linear_loads_and_targets(&probe)?;
+        let (mut nodal, targets) =
+            self.with_probe(state, |probe| aero.linear_loads_and_targets(probe))?;
         let speeds = aero.linear().blocks().iter().map(|b| b.reference_airspeed);
         let (lag, rate) = self.advance_lags(targets.into_iter().zip(speeds), h);
         // The linear loads are affine in the lag states: add their columns times the change.
