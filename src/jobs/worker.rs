@@ -43,7 +43,7 @@ impl WorkerConfig {
                 "{}-{}-{}",
                 std::env::var("HOSTNAME").unwrap_or_else(|_| "worker".into()),
                 std::process::id(),
-                crate::store::random_hex(4)
+                crate::store::random_hex(4).unwrap_or_else(|_| "0".into())
             ),
         }
     }
@@ -109,8 +109,8 @@ impl WorkerPool {
             let stop = stop.clone();
             let name = config.name.clone();
             let lease = config.lease;
+            let lease_ms = lease_ms(&config);
             runtime.spawn(async move {
-                let lease_ms = i64::try_from(lease.as_millis()).unwrap_or(i64::MAX);
                 while !stop.load(Ordering::Relaxed) {
                     tokio::time::sleep(lease / 3).await;
                     if let Err(e) = store.renew_leases(&name, lease_ms).await {

@@ -3,7 +3,7 @@
 
 use sqlx::Row;
 
-use super::runs::{NewRun, enqueue};
+use super::runs::{NewRun, RUN_COLUMNS, enqueue, run_of};
 use super::studies::{QuotaExceeded, over_quota};
 use super::{Page, RunRow, Store, StoreError, Tenant, now_ms, random_id};
 
@@ -35,7 +35,7 @@ impl Store {
         analysis: &NewAnalysis,
     ) -> Result<Result<String, QuotaExceeded>, StoreError> {
         let mut tx = self.pool().begin().await?;
-        let id = random_id("a_");
+        let id = random_id("a_")?;
         sqlx::query(
             "INSERT INTO analyses (id, tenant_id, model_id, request, created_at) VALUES ($1, $2, $3, $4, $5)",
         )
@@ -81,21 +81,21 @@ impl Store {
         else {
             return Ok(None);
         };
-        let run_ids = sqlx::query(
-            "SELECT run_id FROM analysis_runs WHERE analysis_id = $1 ORDER BY position",
-        )
+        // One query for the runs, in position order (the column names are the runs table's).
+        let rows = sqlx::query(&format!(
+            "SELECT {} FROM analysis_runs a JOIN runs r ON r.id = a.run_id \
+             WHERE a.analysis_id = $1 AND r.tenant_id = $2 ORDER BY a.position",
+            RUN_COLUMNS
+                .split(", ")
+                .map(|c| format!("r.{c}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ))
         .bind(id)
+        .bind(tenant)
         .fetch_all(self.pool())
         .await?;
-        let mut runs = Vec::with_capacity(run_ids.len());
-        for r in &run_ids {
-            let run_id: i64 = r.try_get(0)?;
-            runs.push(
-                self.run(tenant, run_id)
-                    .await?
-                    .ok_or_else(|| StoreError::Corrupt(format!("run {run_id} of analysis {id}")))?,
-            );
-        }
+        let runs = rows.iter().map(run_of).collect::<Result<Vec<_>, _>>()?;
         Ok(Some(AnalysisRow {
             id: row.try_get(0)?,
             model_id: row.try_get(1)?,

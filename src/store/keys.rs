@@ -49,7 +49,7 @@ impl Store {
             "INSERT INTO tenants (id, name, max_queued_runs, created_at) VALUES ($1, $2, $3, $4) \
              ON CONFLICT (name) DO NOTHING",
         )
-        .bind(random_id("t_"))
+        .bind(random_id("t_")?)
         .bind(name)
         .bind(max_queued_runs)
         .bind(now_ms())
@@ -81,8 +81,8 @@ impl Store {
         let t = self
             .ensure_tenant(tenant, super::DEFAULT_MAX_QUEUED_RUNS)
             .await?;
-        let id = random_hex(8);
-        let key = format!("flx_{id}_{}", random_hex(32));
+        let id = random_hex(8)?;
+        let key = format!("flx_{id}_{}", random_hex(32)?);
         let created_at = now_ms();
         sqlx::query(
             "INSERT INTO api_keys (id, tenant_id, key_hash, label, created_at) VALUES ($1, $2, $3, $4, $5)",

@@ -72,6 +72,8 @@ pub enum StoreError {
     Migrate(#[from] sqlx::migrate::MigrateError),
     #[error("stored data is corrupt: {0}")]
     Corrupt(String),
+    #[error("the operating system's random source failed: {0}")]
+    Random(String),
 }
 
 /// A connection pool with its dialect.
@@ -133,21 +135,16 @@ pub fn now_ms() -> i64 {
 }
 
 /// `prefix` followed by 24 hexadecimal digits from the operating system's random source.
-pub fn random_id(prefix: &str) -> String {
-    format!("{prefix}{}", random_hex(12))
+pub fn random_id(prefix: &str) -> Result<String, StoreError> {
+    Ok(format!("{prefix}{}", random_hex(12)?))
 }
 
-/// `bytes` random bytes as hexadecimal.
-pub fn random_hex(bytes: usize) -> String {
+/// `bytes` random bytes from the operating system as hexadecimal. API key secrets come from
+/// here, so a failing source is an error, never a weaker substitute.
+pub fn random_hex(bytes: usize) -> Result<String, StoreError> {
     let mut buf = vec![0u8; bytes];
-    // The OS source only fails on exotic platforms; fall back to time-derived bytes there.
-    if getrandom::fill(&mut buf).is_err() {
-        let t = now_ms().to_le_bytes();
-        for (i, b) in buf.iter_mut().enumerate() {
-            *b = t[i % 8] ^ (i as u8).wrapping_mul(151);
-        }
-    }
-    hex(&buf)
+    getrandom::fill(&mut buf).map_err(|e| StoreError::Random(e.to_string()))?;
+    Ok(hex(&buf))
 }
 
 /// Lower-case hexadecimal of `bytes`.
@@ -214,8 +211,8 @@ mod tests {
 
     #[test]
     fn ids_are_random_and_hex() {
-        let a = random_id("m_");
-        let b = random_id("m_");
+        let a = random_id("m_").unwrap();
+        let b = random_id("m_").unwrap();
         assert_ne!(a, b);
         assert_eq!(a.len(), 26);
         assert!(a[2..].chars().all(|c| c.is_ascii_hexdigit()));

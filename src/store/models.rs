@@ -73,7 +73,7 @@ impl Store {
             "INSERT INTO models (id, tenant_id, hash, name, summary, created_at) \
              VALUES ($1, $2, $3, $4, $5, $6) ON CONFLICT (tenant_id, hash) DO NOTHING",
         )
-        .bind(random_id("m_"))
+        .bind(random_id("m_")?)
         .bind(tenant)
         .bind(hash)
         .bind(name)

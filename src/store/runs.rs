@@ -96,9 +96,9 @@ pub struct RunRow {
     pub finished_at: Option<i64>,
 }
 
-const RUN_COLUMNS: &str = "id, status, kinematics, model_hash, spec, result, error, attempts, created_at, started_at, finished_at";
+pub(super) const RUN_COLUMNS: &str = "id, status, kinematics, model_hash, spec, result, error, attempts, created_at, started_at, finished_at";
 
-fn run_of(r: &sqlx::any::AnyRow) -> Result<RunRow, StoreError> {
+pub(super) fn run_of(r: &sqlx::any::AnyRow) -> Result<RunRow, StoreError> {
     let status: String = r.try_get("status")?;
     Ok(RunRow {
         id: r.try_get("id")?,
@@ -182,7 +182,7 @@ impl Store {
         let now = now_ms();
         let row = sqlx::query(&sql)
             .bind(worker)
-            .bind(random_hex(16))
+            .bind(random_hex(16)?)
             .bind(now + lease_ms)
             .bind(now)
             .bind(max_attempts)

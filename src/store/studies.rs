@@ -171,7 +171,7 @@ impl Store {
         study: &NewStudy,
     ) -> Result<Result<StudyRow, QuotaExceeded>, StoreError> {
         let mut tx = self.pool().begin().await?;
-        let id = random_id("s_");
+        let id = random_id("s_")?;
         let now = now_ms();
         let mut reused = 0i64;
         let mut links = Vec::with_capacity(study.runs.len());
