@@ -203,7 +203,7 @@ paths:
   /v1/analyses/{id}/histories:
     get:
       tags: [analyses]
-      summary: "Time histories of one monitoring station (shear, bending, torsion)."
+      summary: "Time histories of one monitoring station (shear, bending, torsion), of the rigid-body states, or of a tip deflection."
       parameters:
         - $ref: "#/components/parameters/id"
         - $ref: "#/components/parameters/station"
@@ -404,7 +404,7 @@ components:
       description: "An API key `flx_<id>_<secret>` from `flexloads keys create`."
   parameters:
     id: { name: id, in: path, required: true, schema: { type: string } }
-    station: { name: station, in: query, required: true, description: "Monitoring station name (e.g. wing_root_right).", schema: { type: string } }
+    station: { name: station, in: query, required: true, description: "A monitoring station (e.g. wing_root_right: its loads), `rigid_body` (plunge, pitch, roll, yaw and rates since the trimmed state), or a lifting-surface tip (e.g. wing_right_tip: its elastic deflection from jig in the body frame).", schema: { type: string } }
     limit: { name: limit, in: query, schema: { type: integer, minimum: 1, maximum: 500, default: 50 } }
     offset: { name: offset, in: query, schema: { type: integer, minimum: 0, default: 0 } }
   responses:
@@ -660,6 +660,13 @@ components:
         in_plane_moment: { type: array, items: { type: number } }
         torsion: { type: array, items: { type: number } }
         shear: { type: array, items: { type: number } }
+        plunge: { type: array, items: { type: number }, description: "[m], positive up" }
+        plunge_rate: { type: array, items: { type: number }, description: "[m/s]" }
+        pitch: { type: array, items: { type: number }, description: "[rad], positive nose up" }
+        pitch_rate: { type: array, items: { type: number }, description: "[rad/s]" }
+        roll: { type: array, items: { type: number }, description: "[rad], positive right wing up" }
+        yaw: { type: array, items: { type: number }, description: "[rad], positive nose left" }
+        deflection: { type: array, items: { type: number }, description: "Tip deflection [m], positive up, body frame, from jig" }
     AnalysisHistories:
       type: object
       required: [analysis_id, station, runs]

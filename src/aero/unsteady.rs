@@ -12,8 +12,10 @@
 //! a unit step from rest gives z_i = 1 − e^(−β_i s), hence c_l/c_lα = φ(s) (and ψ(s)) exactly.
 //! Inputs: α_in = α_¾ + θ − α₀ + τδ, with α_¾ = atan2(u·e_n, u·e_c) of the relative wind
 //! u = V x̂ − ṗ_¾ in the current section axes (large angles handled; no stall), twist θ, zero-lift
-//! angle α₀, flap effectiveness τ and control deflection δ; α_g = atan2(u_n + g_n, u_c + g_c) −
-//! α_¾ with g the gust velocity at the leading edge (→ g_n/V for small angles).
+//! angle α₀, flap effectiveness τ and control deflection δ; α_g = (g_n u_c − g_c u_n)/|u|², the
+//! gust velocity g at the leading edge normal to the local relative wind over the airspeed: the
+//! Küssner states are driven linearly by the gust velocity (DESIGN §5), so the nonlinear increment
+//! Δ carries the deformed geometry and the strip's own motion but no gust-amplitude nonlinearity.
 //!
 //! Loads on a strip of width w (q = ½ρV², V the in-plane airspeed |u − (u·e_s)e_s|):
 //! - lift q c w (c_l,circ + c_l,gust) ⟂ the in-plane relative wind (l̂ = û × e_s), at the
@@ -437,7 +439,11 @@ pub(crate) fn strip_loads(
         .map_or((0.0, 0.0), |c| (c.effectiveness, c.moment_slope));
     let incidence = alpha + s.twist - s.alpha_zero + tau * inputs.control;
     let (g_c, g_n) = (inputs.gust.dot(&ec), inputs.gust.dot(&en));
-    let gust_angle = wrap_angle((un + g_n).atan2(uc + g_c) - alpha);
+    let gust_angle = if speed > 0.0 {
+        (g_n * uc - g_c * un) / (speed * speed)
+    } else {
+        0.0
+    };
     let [z1, z2, g1, g2] = inputs.lag;
     let (a, k) = (WAGNER.amplitudes, KUSSNER.amplitudes);
     let slope = s.lift_slope();
@@ -480,16 +486,4 @@ pub(crate) fn strip_loads(
         lift_direction,
     };
     (load, rates)
-}
-
-/// The angle in (−π, π] (arguments are differences of two atan2 values, in (−2π, 2π)).
-fn wrap_angle(a: f64) -> f64 {
-    let pi = std::f64::consts::PI;
-    if a > pi {
-        a - 2.0 * pi
-    } else if a <= -pi {
-        a + 2.0 * pi
-    } else {
-        a
-    }
 }

@@ -11,6 +11,7 @@ use nalgebra::{SVector, Vector3};
 use serde::Serialize;
 
 use super::aeroelastic::{AeroForcing, AeroelasticModel};
+use super::flight_motion::{MotionRecorder, RigidBodyHistory, TipDeflectionHistory};
 use super::trim::TrimState;
 use crate::aero::GustEncounter;
 use crate::model::ValidatedModel;
@@ -89,8 +90,10 @@ pub struct GustResponse {
     pub times: Vec<f64>,
     pub stations: Vec<StationHistory>,
     pub peaks: Vec<StationPeaks>,
-    /// Vertical displacement of the independent node nearest to the CG [m].
-    pub rigid_plunge: Vec<f64>,
+    /// Plunge, pitch, roll and yaw of the body since the trimmed state.
+    pub rigid_body: RigidBodyHistory,
+    /// Elastic tip deflections of the lifting surfaces, from jig, body frame.
+    pub tips: Vec<TipDeflectionHistory>,
     pub diagnostics: RunDiagnostics,
 }
 
@@ -197,19 +200,6 @@ pub fn gust_response(
         trim.lag.clone(),
     );
     let mut state = solver.with_consistent_acceleration(trim.state.clone(), &mut forcing);
-    let lin = &system.structure.linear;
-    let cg = lin.mass_properties().cg;
-    let reference_node = lin
-        .dofs
-        .owners
-        .iter()
-        .copied()
-        .min_by(|a, b| {
-            (lin.positions[*a] - cg)
-                .norm()
-                .total_cmp(&(lin.positions[*b] - cg).norm())
-        })
-        .unwrap_or(0);
     let mut times = vec![0.0];
     let mut histories: Vec<StationHistory> = stations
         .iter()
@@ -231,8 +221,8 @@ pub fn gust_response(
         }
     };
     record(&mut histories, &state);
-    let z0 = state.configuration.nodes[reference_node].x.z;
-    let mut plunge = vec![0.0];
+    let lin = &system.structure.linear;
+    let mut motion = MotionRecorder::new(model, system, kinematics, &state);
     let steps = (options.duration / options.step).round() as usize;
     let (mut iterations, mut worst) = (0, 0.0_f64);
     for _ in 0..steps {
@@ -262,7 +252,7 @@ pub fn gust_response(
         state = next;
         times.push(state.time);
         record(&mut histories, &state);
-        plunge.push(state.configuration.nodes[reference_node].x.z - z0);
+        motion.record(lin, &state);
     }
     let peaks = histories.iter().map(|h| peaks_of(h, &times)).collect();
     Ok(GustResponse {
@@ -270,7 +260,8 @@ pub fn gust_response(
         times,
         stations: histories,
         peaks,
-        rigid_plunge: plunge,
+        rigid_body: motion.rigid_body,
+        tips: motion.tips_deflection,
         diagnostics: RunDiagnostics {
             steps,
             newton_iterations: iterations,

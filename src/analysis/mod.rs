@@ -3,6 +3,7 @@
 
 mod aero_forcing;
 mod aeroelastic;
+mod flight_motion;
 mod flutter;
 mod gust_response;
 mod model_summary;
@@ -19,6 +20,7 @@ pub use flutter::{
     RIGID_MOTIONS, RigidMotion, Root, SpeedPoint, StabilityResult, StaticDeflection, flutter_sweep,
     free_flutter_sweep, nonlinear_flutter,
 };
+pub use flight_motion::{MotionRecorder, RigidBodyHistory, TipDeflectionHistory};
 pub use gust_response::{
     GustResponse, GustRunError, GustRunOptions, Peak, RunDiagnostics, StationHistory, StationPeaks,
     gust_response, station_loads,

@@ -150,16 +150,7 @@ pub fn trim(
         weight.max(1e-3 * 0.5 * system.flight.density * system.flight.airspeed.powi(2) * area);
     // Support: the independent node nearest to the CG.
     let support_block = lin
-        .dofs
-        .owners
-        .iter()
-        .enumerate()
-        .min_by(|a, b| {
-            (lin.positions[*a.1] - mp.cg)
-                .norm()
-                .total_cmp(&(lin.positions[*b.1] - mp.cg).norm())
-        })
-        .map(|(b, _)| b)
+        .cg_reference_block()
         .ok_or(TrimError::Singular("no independent node"))?;
     let support = [
         6 * support_block,

@@ -223,7 +223,8 @@ pub struct HistoryQuery {
     pub kinematics: Option<String>,
 }
 
-/// The series of `station` in one run's stored histories.
+/// The series of `station` in one run's stored histories: a monitoring station's loads,
+/// `rigid_body`'s states, or a tip's deflection.
 pub async fn station_histories(
     store: &Store,
     tenant: &str,
@@ -251,10 +252,11 @@ pub async fn station_histories(
         "time": time,
         "encoding": "float32",
     });
+    let prefix = format!("{station}/");
     let mut found = false;
-    for q in crate::jobs::QUANTITIES {
-        if let Some(s) = set.get(&format!("{station}/{q}")) {
-            v[q] = json!(s);
+    for (name, values) in set.names.iter().zip(&set.series) {
+        if let Some(q) = name.strip_prefix(&prefix) {
+            v[q] = json!(values);
             found = true;
         }
     }
@@ -262,7 +264,9 @@ pub async fn station_histories(
         return Err(ApiError::new(
             StatusCode::NOT_FOUND,
             "unknown_station",
-            format!("the model has no monitoring station {station:?}"),
+            format!(
+                "the run has no monitoring station, tip or series group {station:?}"
+            ),
         )
         .at("?station"));
     }

@@ -84,31 +84,46 @@ fn write(path: &Path, text: &str) -> Result<(), CliError> {
     })
 }
 
-/// Columns: time, then per run and station the out-of-plane bending moment, torsion and shear.
+/// Columns: time, then per run the out-of-plane bending moment, torsion and shear of every
+/// station, the rigid-body states and the tip deflections.
 fn csv(histories: &[GustResponse]) -> String {
     let mut out = String::from("time_s");
+    let mut columns: Vec<&[f64]> = Vec::new();
     for h in histories {
+        let k = format!("{:?}", h.kinematics).to_lowercase();
         for s in &h.stations {
-            let k = format!("{:?}", h.kinematics).to_lowercase();
-            let _ = write!(
-                out,
-                ",{k}_{0}_bending_Nm,{k}_{0}_torsion_Nm,{k}_{0}_shear_N",
-                s.name
-            );
+            for (q, unit, values) in [
+                ("bending", "Nm", &s.bending_moment),
+                ("torsion", "Nm", &s.torsion),
+                ("shear", "N", &s.shear),
+            ] {
+                let _ = write!(out, ",{k}_{}_{q}_{unit}", s.name);
+                columns.push(values);
+            }
+        }
+        let rb = &h.rigid_body;
+        for (q, values) in [
+            ("plunge_m", &rb.plunge),
+            ("plunge_rate_m_s", &rb.plunge_rate),
+            ("pitch_rad", &rb.pitch),
+            ("pitch_rate_rad_s", &rb.pitch_rate),
+            ("roll_rad", &rb.roll),
+            ("yaw_rad", &rb.yaw),
+        ] {
+            let _ = write!(out, ",{k}_{q}");
+            columns.push(values);
+        }
+        for t in &h.tips {
+            let _ = write!(out, ",{k}_{}_deflection_m", t.name);
+            columns.push(&t.deflection);
         }
     }
     out.push('\n');
     let n = histories.iter().map(|h| h.times.len()).min().unwrap_or(0);
     for i in 0..n {
         let _ = write!(out, "{:.6}", histories[0].times[i]);
-        for h in histories {
-            for s in &h.stations {
-                let _ = write!(
-                    out,
-                    ",{:.6e},{:.6e},{:.6e}",
-                    s.bending_moment[i], s.torsion[i], s.shear[i]
-                );
-            }
+        for c in &columns {
+            let _ = write!(out, ",{:.6e}", c[i]);
         }
         out.push('\n');
     }

@@ -154,24 +154,42 @@ pub fn execute(
     }
 }
 
-/// The names of a run's series: `time`, `rigid_plunge`, then `station/quantity`.
+/// The quantities stored per monitoring station; series are named `station/quantity`.
 pub const QUANTITIES: [&str; 4] = ["bending_moment", "in_plane_moment", "torsion", "shear"];
 
+/// Series group of the rigid-body states (`rigid_body/plunge`, …); tips store `tip/deflection`.
+pub const RIGID_BODY: &str = "rigid_body";
+
+/// A run's series: `time`, the station loads, the rigid-body states and the tip deflections.
 fn histories(r: &GustResponse) -> SeriesSet {
     let mut set = SeriesSet::default();
-    set.names.push("time".into());
-    set.series.push(r.times.clone());
-    set.names.push("rigid_plunge".into());
-    set.series.push(r.rigid_plunge.clone());
+    let mut push = |name: String, values: &Vec<f64>| {
+        set.names.push(name);
+        set.series.push(values.clone());
+    };
+    push("time".into(), &r.times);
     for s in &r.stations {
         for (q, values) in
             QUANTITIES
                 .iter()
                 .zip([&s.bending_moment, &s.in_plane_moment, &s.torsion, &s.shear])
         {
-            set.names.push(format!("{}/{q}", s.name));
-            set.series.push(values.clone());
+            push(format!("{}/{q}", s.name), values);
         }
+    }
+    let rb = &r.rigid_body;
+    for (q, values) in [
+        ("plunge", &rb.plunge),
+        ("plunge_rate", &rb.plunge_rate),
+        ("pitch", &rb.pitch),
+        ("pitch_rate", &rb.pitch_rate),
+        ("roll", &rb.roll),
+        ("yaw", &rb.yaw),
+    ] {
+        push(format!("{RIGID_BODY}/{q}"), values);
+    }
+    for t in &r.tips {
+        push(format!("{}/deflection", t.name), &t.deflection);
     }
     set
 }

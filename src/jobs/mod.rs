@@ -13,7 +13,7 @@ mod study_runner;
 mod submission;
 mod worker;
 
-pub use executor::{DesignPointCache, QUANTITIES, RunOutput, execute};
+pub use executor::{DesignPointCache, QUANTITIES, RIGID_BODY, RunOutput, execute};
 pub use local_pool::{default_threads, run_parallel};
 pub use run_spec::{CanonicalModel, RunSpec, kinematics_name, new_run};
 pub use study_finish::{StudyOutcome, finish_study};

@@ -129,6 +129,19 @@ impl LinearStructure {
         out
     }
 
+    /// Block index (into `dofs.owners`) of the independent node nearest to the CG: the body
+    /// reference of trim supports and rigid-body motion. `None` without independent nodes.
+    pub fn cg_reference_block(&self) -> Option<usize> {
+        let cg = self.mass_properties().cg;
+        let distance = |node: usize| (self.positions[node] - cg).norm();
+        self.dofs
+            .owners
+            .iter()
+            .enumerate()
+            .min_by(|a, b| distance(*a.1).total_cmp(&distance(*b.1)))
+            .map(|(b, _)| b)
+    }
+
     /// Total mass, CG and inertia about the CG of the lumped bodies.
     pub fn mass_properties(&self) -> MassProperties {
         let mut mass = 0.0;
