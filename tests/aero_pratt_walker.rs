@@ -29,6 +29,7 @@ fn airfoil() -> StripAero {
         FlightCondition {
             density: RHO,
             airspeed: SPEED,
+            attitude: 0.0,
         },
         AeroOptions::default(),
         &[],

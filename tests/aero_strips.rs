@@ -27,6 +27,7 @@ fn strips(model: &ValidatedModel) -> AeroStrips {
 const FLIGHT: FlightCondition = FlightCondition {
     density: 0.4,
     airspeed: 200.0,
+    attitude: 0.0,
 };
 
 /// Deterministic uniform numbers in [−1, 1) (xorshift64*).

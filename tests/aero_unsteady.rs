@@ -28,6 +28,7 @@ fn airfoil() -> StripAero {
     let flight = FlightCondition {
         density: RHO,
         airspeed: SPEED,
+        attitude: 0.0,
     };
     StripAero::new(strips, flight, AeroOptions::default(), &[]).unwrap_or_else(|e| panic!("{e}"))
 }

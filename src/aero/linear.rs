@@ -1,5 +1,5 @@
 //! The linear mode of the strip aerodynamics: the exact first-order expansion of the nonlinear
-//! strip loads ([`super::unsteady`]) about the jig at rest, free stream V x̂, reference control
+//! strip loads ([`super::unsteady`]) about the jig at rest, free stream V·ŵ, reference control
 //! deflections and lag states in equilibrium (DESIGN §1: no separate linear code path — the
 //! reference values come from the nonlinear evaluation and the operator is its Jacobian).
 //!
@@ -396,7 +396,7 @@ fn strip_block(
     let omega = angular_block(COL_VELOCITY);
     let omega_dot = angular_block(COL_ACCELERATION);
 
-    let u0 = V3::x() * flight.airspeed;
+    let u0 = flight.wind() * flight.airspeed;
     let (uc, un) = (u0.dot(&ec), u0.dot(&en));
     let v = uc.hypot(un);
     let du_c = -ec.transpose() * v34 + ec.cross(&u0).transpose() * theta;

@@ -86,13 +86,37 @@ pub enum Kinematics {
     Linear,
 }
 
-/// Air density and true airspeed; the undisturbed air moves at +V x̂ relative to the aircraft.
+/// Air density, true airspeed and the pitch attitude of the model axes; the undisturbed air
+/// moves at V·ŵ relative to the aircraft, ŵ = (cos θ, 0, sin θ).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FlightCondition {
     /// [kg/m³]
     pub density: f64,
     /// [m/s]
     pub airspeed: f64,
+    /// Nose-up pitch θ of the model axes from the flight path [rad]: 0 for models whose axes
+    /// are the flight-path axes (nonlinear runs rotate the structure instead); a linear run
+    /// expanded about the jig at a trimmed attitude sets it (DESIGN §7).
+    pub attitude: f64,
+}
+
+impl FlightCondition {
+    /// Unit vector of the free stream in model axes, ŵ = Rᵀx̂ with R the pitch rotation.
+    pub fn wind(&self) -> V3 {
+        V3::new(self.attitude.cos(), 0.0, self.attitude.sin())
+    }
+
+    /// A flight-path (earth) vector in model axes, Rᵀ·v.
+    pub fn to_model_axes(&self, v: &V3) -> V3 {
+        let (s, c) = self.attitude.sin_cos();
+        V3::new(c * v.x - s * v.z, v.y, s * v.x + c * v.z)
+    }
+
+    /// Flight-path x of a point given in model axes, (R·p)·x̂.
+    pub fn flight_path_x(&self, p: &V3) -> f64 {
+        let (s, c) = self.attitude.sin_cos();
+        c * p.x + s * p.z
+    }
 }
 
 /// Modelling options of the strips.
@@ -198,6 +222,12 @@ impl StripAero {
             if !(value.is_finite() && value > 0.0) {
                 return Err(StripError::BadFlight { what, value });
             }
+        }
+        if !flight.attitude.is_finite() {
+            return Err(StripError::NotFinite {
+                what: "attitude",
+                value: flight.attitude,
+            });
         }
         let cd = options.drag_coefficient;
         if !(cd.is_finite() && cd >= 0.0) {
@@ -377,11 +407,12 @@ impl StripAero {
         gust: &GustEncounter,
         t: f64,
     ) -> Result<Vec<V3>, StripError> {
+        let f = &self.flight;
         Ok(self
             .strips
             .leading_edges(mode, nodes)?
             .into_iter()
-            .map(|p| gust.velocity_vector(p.x, t))
+            .map(|p| f.to_model_axes(&gust.velocity_vector(f.flight_path_x(&p), t)))
             .collect())
     }
 
@@ -425,7 +456,7 @@ pub(crate) fn strip_loads(
         kin.axes.column(2).into_owned(),
     );
     let b = 0.5 * s.chord;
-    let u = V3::x() * flight.airspeed - kin.velocity(ChordPoint::ThreeQuarterChord);
+    let u = flight.wind() * flight.airspeed - kin.velocity(ChordPoint::ThreeQuarterChord);
     let (uc, un) = (u.dot(&ec), u.dot(&en));
     let speed = uc.hypot(un);
     let (lift_direction, wind) = if speed > 0.0 {

@@ -60,6 +60,7 @@ pub enum AeroelasticError {
 }
 
 /// Structure + aerodynamics + damping of one model at one flight point.
+#[derive(Debug, Clone)]
 pub struct AeroelasticModel {
     pub structure: NonlinearStructure,
     pub aero: StripAero,
@@ -124,6 +125,7 @@ impl AeroelasticModel {
             FlightCondition {
                 density: flight.density,
                 airspeed: flight.airspeed,
+                attitude: 0.0,
             },
             AeroOptions {
                 drag_coefficient: 0.0,
@@ -144,14 +146,47 @@ impl AeroelasticModel {
         self.aero.strips().controls().len()
     }
 
-    /// Gravity load case at the flight's load factor.
+    /// The same aircraft in model axes pitched by `attitude` from the flight path, its linear
+    /// strip mode expanded about the jig at that attitude and the `controls` (DESIGN §7: the
+    /// linear analysis is the nonlinear one linearised at the reference state — here the
+    /// rigidly trimmed jig, so that a rigid aircraft has no nonlinear increment).
+    pub fn linearised_at(
+        &self,
+        attitude: f64,
+        controls: &[f64],
+    ) -> Result<AeroelasticModel, AeroelasticError> {
+        let flight = FlightCondition {
+            attitude,
+            ..*self.aero.flight()
+        };
+        let aero = StripAero::new(
+            self.aero.strips().clone(),
+            flight,
+            *self.aero.options(),
+            controls,
+        )?;
+        Ok(AeroelasticModel {
+            aero,
+            ..self.clone()
+        })
+    }
+
+    /// Pitch attitude of the model axes from the flight path [rad] (0 unless
+    /// [`AeroelasticModel::linearised_at`] set it).
+    pub fn attitude(&self) -> f64 {
+        self.aero.flight().attitude
+    }
+
+    /// The flight-path vertical (up) in model axes.
+    pub fn vertical(&self) -> Vector3<f64> {
+        let t = self.attitude();
+        Vector3::new(-t.sin(), 0.0, t.cos())
+    }
+
+    /// Gravity load case at the flight's load factor (along the flight-path vertical).
     pub fn gravity(&self) -> LoadCase {
         LoadCase {
-            gravity: Some(Vector3::new(
-                0.0,
-                0.0,
-                -self.flight.gravity * self.flight.load_factor,
-            )),
+            gravity: Some(self.vertical() * (-self.flight.gravity * self.flight.load_factor)),
             ..Default::default()
         }
     }

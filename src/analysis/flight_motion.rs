@@ -18,7 +18,7 @@ use crate::structure::{DynamicState, Kinematics, LinearStructure, log_map};
 /// Rigid-body states of the aircraft since the trimmed state, one sample per time.
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct RigidBodyHistory {
-    /// Vertical displacement of the reference node, positive up [m].
+    /// Displacement of the reference node along the flight-path vertical, positive up [m].
     pub plunge: Vec<f64>,
     /// Vertical velocity of the reference node, positive up [m/s].
     pub plunge_rate: Vec<f64>,
@@ -57,6 +57,8 @@ pub struct MotionRecorder {
     start_position: Vector3<f64>,
     start_rotation: Matrix3<f64>,
     start_rotation_vector: Vector3<f64>,
+    /// The flight-path vertical in model axes.
+    vertical: Vector3<f64>,
     pub rigid_body: RigidBodyHistory,
     pub tips_deflection: Vec<TipDeflectionHistory>,
 }
@@ -89,6 +91,7 @@ impl MotionRecorder {
             start_position: start.configuration.nodes[reference].x,
             start_rotation: Matrix3::identity(),
             start_rotation_vector: Vector3::zeros(),
+            vertical: system.vertical(),
             rigid_body: RigidBodyHistory::default(),
         };
         recorder.start_rotation = recorder.body_rotation(start);
@@ -105,7 +108,11 @@ impl MotionRecorder {
         let turned = self.rotation_vector(state);
         let (velocity, spin) = match self.reference_block {
             Some(b) if state.velocity.len() >= 6 * b + 6 => (
-                state.velocity[6 * b + 2],
+                self.vertical.dot(&Vector3::new(
+                    state.velocity[6 * b],
+                    state.velocity[6 * b + 1],
+                    state.velocity[6 * b + 2],
+                )),
                 Vector3::new(
                     state.velocity[6 * b + 3],
                     state.velocity[6 * b + 4],
@@ -115,7 +122,7 @@ impl MotionRecorder {
             _ => (0.0, Vector3::zeros()),
         };
         let rb = &mut self.rigid_body;
-        rb.plunge.push(x_ref.z - self.start_position.z);
+        rb.plunge.push((x_ref - self.start_position).dot(&self.vertical));
         rb.plunge_rate.push(velocity);
         rb.pitch.push(turned.y);
         rb.pitch_rate.push(spin.y);

@@ -188,6 +188,7 @@ pub fn gust_response(
         return Err(GustRunError::NoStations);
     }
     let kinematics = trim.kinematics;
+    let system = trim.system(system);
     let start = Instant::now();
     let mut topts = TransientOptions::new(options.step, kinematics);
     topts.scheme = GeneralizedAlpha::from_spectral_radius(options.spectral_radius);

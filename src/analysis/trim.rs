@@ -6,6 +6,8 @@
 //! through a bordered Newton system (the support's other reactions vanish by symmetry and the
 //! absence of drag, and are reported). Surge is held by assuming thrust = drag.
 
+use std::sync::Arc;
+
 use nalgebra::{Vector3, Vector6};
 use serde::Serialize;
 
@@ -44,6 +46,16 @@ pub struct TrimState {
     /// Quasi-steady lag states of the trimmed strips.
     pub lag: Vec<f64>,
     pub report: TrimReport,
+    /// Linear trims: the aircraft in model axes at the trimmed attitude with its strips expanded
+    /// there — the system a linear gust run from this trim integrates ([`TrimState::system`]).
+    pub linearisation: Option<Arc<AeroelasticModel>>,
+}
+
+impl TrimState {
+    /// The aeroelastic system this trim is an equilibrium of: its linearisation, or `base`.
+    pub fn system<'a>(&'a self, base: &'a AeroelasticModel) -> &'a AeroelasticModel {
+        self.linearisation.as_deref().unwrap_or(base)
+    }
 }
 
 /// What a loads engineer checks on a trim.
@@ -55,7 +67,7 @@ pub struct TrimReport {
     pub controls_deg: Vec<(String, f64)>,
     /// Aircraft weight times the load factor [N].
     pub weight: f64,
-    /// Total aerodynamic lift (z force) [N].
+    /// Total aerodynamic lift (force along the flight-path vertical) [N].
     pub lift: f64,
     /// Pitching moment of aerodynamic and gravity loads about the CG [N·m].
     pub pitching_moment_about_cg: f64,
@@ -131,8 +143,55 @@ fn steady_loads(
     })
 }
 
+/// Re-linearisations of a linear trim at its own attitude before it is given up as not
+/// converging (each one moves the expansion point by a second-order amount).
+const LINEARISATION_PASSES: usize = 8;
+
+/// A linear trim's reference attitude is settled when its support rotates by less than this
+/// [rad] from it.
+const ATTITUDE_TOLERANCE: f64 = 1e-10;
+
 /// Trims the aircraft with `kinematics`; the first control variable is the pitch trim.
+///
+/// The linear trim is the nonlinear one linearised at the reference state (DESIGN §1, §7):
+/// the jig at the trimmed attitude and trim-variable setting. It is found by trimming about the
+/// jig, re-expanding the strips at the attitude and controls found, and repeating until the
+/// support no longer rotates from the expansion attitude; the re-expanded aircraft is kept in
+/// [`TrimState::linearisation`] for the gust run. A rigid aircraft so has identical linear and
+/// nonlinear trims, and Δ = M_NL − M_L is purely the effect of the structure's deformation.
 pub fn trim(
+    system: &AeroelasticModel,
+    kinematics: Kinematics,
+    options: &TrimOptions,
+) -> Result<TrimState, TrimError> {
+    if kinematics == Kinematics::Nonlinear {
+        return trim_about(system, kinematics, options);
+    }
+    let mut t = trim_about(system, kinematics, options)?;
+    let mut iterations = t.report.iterations;
+    for _ in 0..LINEARISATION_PASSES {
+        let attitude = t.report.angle_of_attack_deg.to_radians();
+        let reference = system
+            .linearised_at(attitude, &t.controls)
+            .map_err(|e| TrimError::Aero(e.to_string()))?;
+        let mut next = trim_about(&reference, kinematics, options)?;
+        iterations += next.report.iterations;
+        next.report.iterations = iterations;
+        let rotation = next.report.angle_of_attack_deg.to_radians() - attitude;
+        next.linearisation = Some(Arc::new(reference));
+        t = next;
+        if rotation.abs() <= ATTITUDE_TOLERANCE {
+            return Ok(t);
+        }
+    }
+    Err(TrimError::NotConverged {
+        iterations,
+        residual: f64::NAN,
+    })
+}
+
+/// Trims about the expansion point of `system` (its attitude and reference controls).
+fn trim_about(
     system: &AeroelasticModel,
     kinematics: Kinematics,
     options: &TrimOptions,
@@ -157,7 +216,7 @@ pub fn trim(
         6 * support_block + 1,
         6 * support_block + 2,
     ];
-    let lift_row = support[2];
+    let vertical = system.vertical();
     let blocks = lin.dofs.owners.len();
     let mut state = state_at_rest(
         s,
@@ -236,8 +295,19 @@ pub fn trim(
                 support_block,
             ));
         }
-        let k_row = s.pattern().row(&t, lift_row);
-        let (rz, gz) = (r[lift_row], g[lift_row]);
+        // The lift equation: the support reaction along the flight-path vertical.
+        let (vx, vz) = (vertical.x, vertical.z);
+        let k_row: Vec<f64> = s
+            .pattern()
+            .row(&t, support[0])
+            .iter()
+            .zip(s.pattern().row(&t, support[2]))
+            .map(|(a, b)| vx * a + vz * b)
+            .collect();
+        let (rz, gz) = (
+            vx * r[support[0]] + vz * r[support[2]],
+            vx * g[support[0]] + vz * g[support[2]],
+        );
         s.pattern().constrain(&mut t, &support);
         for &d in &support {
             r[d] = 0.0;
@@ -314,7 +384,7 @@ fn finish(
     let node = lin.dofs.owners[support_block];
     let alpha = match kinematics {
         Kinematics::Nonlinear => log_map(&state.configuration.nodes[node].r).y,
-        Kinematics::Linear => state.rotations[support_block].y,
+        Kinematics::Linear => system.attitude() + state.rotations[support_block].y,
     };
     let (lift, moment) = match steady_loads(system, &state, kinematics, &controls) {
         Ok(SteadyLoads { nodal, .. }) => {
@@ -335,7 +405,11 @@ fn finish(
                 first += positions[i] * b.mass + c;
             }
             let cg = first / mass;
-            let lift: f64 = nodal.iter().map(|f| f[2]).sum();
+            let vertical = system.vertical();
+            let lift: f64 = nodal
+                .iter()
+                .map(|f| vertical.dot(&Vector3::new(f[0], f[1], f[2])))
+                .sum();
             let moment: f64 = nodal
                 .iter()
                 .zip(&positions)
@@ -369,5 +443,6 @@ fn finish(
         state,
         controls,
         lag,
+        linearisation: None,
     }
 }

@@ -371,7 +371,10 @@ impl FreeAircraft<'_> {
                 &self.jig,
                 ModalSystem {
                     structure: self.jig.structural.clone(),
-                    aero: AeroModal::from_blocks(system.aero.linear().blocks(), &self.jig.psi),
+                    aero: AeroModal::from_blocks(
+                        trimmed.system(&system).aero.linear().blocks(),
+                        &self.jig.psi,
+                    ),
                 },
             ),
             Kinematics::Nonlinear => {

@@ -386,6 +386,7 @@ pub(super) fn aero_at(
         FlightCondition {
             density,
             airspeed: speed,
+            attitude: 0.0,
         },
         AeroOptions::default(),
         &[],
