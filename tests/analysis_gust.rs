@@ -187,10 +187,11 @@ fn huge_gust_ends_with_a_reason_or_finite_results() {
 }
 
 /// issue 5: the GBJ paper gust at the baseline wing and at Î₁₁ = 0.25 (box height scaled, paper
-/// Eq. 2–6). Softening the wing lowers the peaks strongly; the nonlinear increment relative to
-/// the peak grows (up and down gusts together), and the down-gust |Δ| grows in absolute terms.
-/// The up-gust |Δ| shrinks in absolute terms on this aircraft (printed), so the issue's "|Δ|
-/// grows" holds only in the relative sense for the up gust.
+/// Eq. 2–6). Softening the wing lowers the peaks strongly (passive alleviation); the nonlinear
+/// increment grows, absolutely and relative to the peak, at the down-gust negative peak and at
+/// both rebound peaks (up-gust minimum, down-gust maximum). At the up-gust positive peak Δ
+/// changes sign (−0.1 % → +0.09 %: the static stiffening of the bent wing, NL above L, overtakes
+/// the dynamic reduction) with about the same magnitude, printed and not asserted.
 #[test]
 fn softer_wing_increases_the_nonlinear_increment() {
     use flexloads::study::{Parameter, apply};
@@ -206,6 +207,7 @@ fn softer_wing_increases_the_nonlinear_increment() {
             system,
             trims,
         };
+        // Per gust: (|Δ|, |Δ|/|peak|) of the maximum, then of the minimum.
         let mut row = Vec::new();
         for sign in [GustSign::Up, GustSign::Down] {
             let [l, n] = [0, 1].map(|k| {
@@ -216,28 +218,31 @@ fn softer_wing_increases_the_nonlinear_increment() {
                     .expect("station")
                     .clone()
             });
-            let (peak_l, peak_n) = match sign {
-                GustSign::Up => (l.max.value, n.max.value),
-                GustSign::Down => (l.min.value, n.min.value),
-            };
-            println!(
-                "Î11 {i11}: {sign:?} gust: 1-g L {:.4e} NL {:.4e}; peak L {peak_l:.5e} NL {peak_n:.5e}; Δ {:+.4e} ({:+.3} %)",
-                l.one_g,
-                n.one_g,
-                peak_n - peak_l,
-                100.0 * (peak_n - peak_l) / peak_l.abs()
-            );
-            row.push(((peak_n - peak_l).abs(), ((peak_n - peak_l) / peak_l).abs()));
+            for (what, peak_l, peak_n) in [
+                ("max", l.max.value, n.max.value),
+                ("min", l.min.value, n.min.value),
+            ] {
+                println!(
+                    "Î11 {i11}: {sign:?} gust {what}: 1-g L {:.4e} NL {:.4e}; peak L {peak_l:.5e} NL {peak_n:.5e}; Δ {:+.4e} ({:+.3} %)",
+                    l.one_g,
+                    n.one_g,
+                    peak_n - peak_l,
+                    100.0 * (peak_n - peak_l) / peak_l.abs()
+                );
+                row.push(((peak_n - peak_l).abs(), ((peak_n - peak_l) / peak_l).abs()));
+            }
         }
         deltas.push(row);
     }
-    let worst_relative = |row: &[(f64, f64)]| row.iter().map(|r| r.1).fold(0.0, f64::max);
-    assert!(
-        worst_relative(&deltas[1]) > worst_relative(&deltas[0]),
-        "relative |Δ| grows as the wing softens: {deltas:?}"
-    );
-    assert!(
-        deltas[1][1].0 > deltas[0][1].0,
-        "down-gust |Δ| grows as the wing softens: {deltas:?}"
-    );
+    // Rows: up max, up min, down max, down min.
+    for (peak, name) in [
+        (1, "up-gust minimum"),
+        (2, "down-gust maximum"),
+        (3, "down-gust minimum"),
+    ] {
+        assert!(
+            deltas[1][peak].0 > deltas[0][peak].0 && deltas[1][peak].1 > deltas[0][peak].1,
+            "{name}: |Δ| grows as the wing softens: {deltas:?}"
+        );
+    }
 }

@@ -122,7 +122,8 @@ impl MotionRecorder {
             _ => (0.0, Vector3::zeros()),
         };
         let rb = &mut self.rigid_body;
-        rb.plunge.push((x_ref - self.start_position).dot(&self.vertical));
+        rb.plunge
+            .push((x_ref - self.start_position).dot(&self.vertical));
         rb.plunge_rate.push(velocity);
         rb.pitch.push(turned.y);
         rb.pitch_rate.push(spin.y);
@@ -146,9 +147,7 @@ impl MotionRecorder {
     fn body_rotation(&self, state: &DynamicState) -> Matrix3<f64> {
         match self.kinematics {
             Kinematics::Nonlinear => state.configuration.nodes[self.reference].r,
-            Kinematics::Linear => {
-                Matrix3::identity() + self.linear_rotation(state).cross_matrix()
-            }
+            Kinematics::Linear => Matrix3::identity() + self.linear_rotation(state).cross_matrix(),
         }
     }
 
@@ -180,7 +179,12 @@ fn tips(model: &ValidatedModel) -> Vec<Tip> {
         ) {
             continue;
         }
-        let nodes = || topo.nodes.iter().enumerate().filter(|(_, n)| n.component == c);
+        let nodes = || {
+            topo.nodes
+                .iter()
+                .enumerate()
+                .filter(|(_, n)| n.component == c)
+        };
         let right = nodes()
             .filter(|(_, n)| n.position.y > 0.0)
             .max_by(|a, b| a.1.position.y.total_cmp(&b.1.position.y))

@@ -14,13 +14,13 @@ pub use aeroelastic::{
     AeroForcing, AeroelasticError, AeroelasticModel, FlightPoint, STANDARD_GRAVITY, VlmCache,
     state_at_rest,
 };
+pub use flight_motion::{MotionRecorder, RigidBodyHistory, TipDeflectionHistory};
 pub use flutter::{
     BodyRoot, FlutterError, FlutterOptions, FreeFlutterOptions, FreeInstability, FreeSpeedPoint,
     FreeStabilityResult, Instability, NonlinearFlutterOptions, NonlinearFlutterPoint,
     RIGID_MOTIONS, RigidMotion, Root, SpeedPoint, StabilityResult, StaticDeflection, flutter_sweep,
     free_flutter_sweep, nonlinear_flutter,
 };
-pub use flight_motion::{MotionRecorder, RigidBodyHistory, TipDeflectionHistory};
 pub use gust_response::{
     GustResponse, GustRunError, GustRunOptions, Peak, RunDiagnostics, StationHistory, StationPeaks,
     gust_response, station_loads,

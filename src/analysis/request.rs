@@ -290,6 +290,8 @@ pub fn run_analysis(
                 "thrust equals drag: surge is held and no drag is modelled on the strips",
                 "unsteady strip theory (Wagner/Küssner lags, apparent mass) with vortex-lattice 3D lift slopes; incompressible",
                 "wing downwash at the tail not applied to the tail strips",
+                "linear runs: the nonlinear model linearised about the jig at the trimmed attitude and HTP setting",
+                "Küssner lag states driven linearly by the gust velocity normal to the local relative wind",
             ],
         },
         histories,

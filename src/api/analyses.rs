@@ -264,9 +264,7 @@ pub async fn station_histories(
         return Err(ApiError::new(
             StatusCode::NOT_FOUND,
             "unknown_station",
-            format!(
-                "the run has no monitoring station, tip or series group {station:?}"
-            ),
+            format!("the run has no monitoring station, tip or series group {station:?}"),
         )
         .at("?station"));
     }
