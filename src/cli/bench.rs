@@ -36,6 +36,10 @@ pub struct BenchArgs {
     /// Gust benchmark: run only this kinematics (both by default).
     #[arg(long, value_enum)]
     kinematics: Option<GustKinematics>,
+    /// Gust benchmark: repetitions of each gust run; the fastest and the median are reported
+    /// (the fastest is the machine's capability, the median shows the noise).
+    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..=100))]
+    repeat: u32,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -60,7 +64,7 @@ struct StructureRow {
 pub fn run(args: &BenchArgs) -> Result<ExitCode, CliError> {
     match args.benchmark {
         Benchmark::Structure => structure(args),
-        Benchmark::Gust => gust(args.kinematics),
+        Benchmark::Gust => gust(args.kinematics, args.repeat as usize),
     }
 }
 
@@ -68,13 +72,16 @@ pub fn run(args: &BenchArgs) -> Result<ExitCode, CliError> {
 struct GustRow {
     kinematics: Kinematics,
     trim_s: f64,
+    /// Fastest of the repetitions.
     gust_run_s: f64,
+    gust_run_median_s: f64,
+    repetitions: usize,
     steps: usize,
     newton_iterations: usize,
     peak_root_bending_moment: f64,
 }
 
-fn gust(only: Option<GustKinematics>) -> Result<ExitCode, CliError> {
+fn gust(only: Option<GustKinematics>, repeat: usize) -> Result<ExitCode, CliError> {
     use flexloads::aero::{GustDirection, GustEncounter, GustProfile, GustSign};
     use flexloads::analysis::{
         AeroelasticModel, FlightPoint, GustRunOptions, TrimOptions, gust_response, trim,
@@ -112,9 +119,17 @@ fn gust(only: Option<GustKinematics>) -> Result<ExitCode, CliError> {
         let start = Instant::now();
         let t = trim(&system, kinematics, &TrimOptions::default()).map_err(|e| bench(&e))?;
         let trim_s = start.elapsed().as_secs_f64();
-        let start = Instant::now();
-        let r = gust_response(&model, &system, &t, gust, &options).map_err(|e| bench(&e))?;
-        let gust_run_s = start.elapsed().as_secs_f64();
+        let mut times = Vec::with_capacity(repeat);
+        let mut last = None;
+        for _ in 0..repeat {
+            let start = Instant::now();
+            let r = gust_response(&model, &system, &t, gust, &options).map_err(|e| bench(&e))?;
+            times.push(start.elapsed().as_secs_f64());
+            last = Some(r);
+        }
+        let r = last.ok_or_else(|| CliError::Bench("no repetition ran".into()))?;
+        times.sort_by(f64::total_cmp);
+        let (gust_run_s, gust_run_median_s) = (times[0], times[times.len() / 2]);
         let peak = r
             .peaks
             .iter()
@@ -124,25 +139,34 @@ fn gust(only: Option<GustKinematics>) -> Result<ExitCode, CliError> {
             kinematics,
             trim_s,
             gust_run_s,
+            gust_run_median_s,
+            repetitions: repeat,
             steps: r.diagnostics.steps,
             newton_iterations: r.diagnostics.newton_iterations,
             peak_root_bending_moment: peak,
         });
     }
     println!(
-        "GBJ paper gust, step {} s, {:.3} s simulated; model set-up (structure, modes, VLM, strips) {setup_s:.3} s",
+        "GBJ paper gust, step {} s, {:.3} s simulated, fastest and median of {repeat} runs; model set-up (structure, modes, VLM, strips) {setup_s:.3} s",
         options.step, options.duration
     );
     println!(
-        "{:>10} {:>9} {:>12} {:>7} {:>12} {:>16}",
-        "kinematics", "trim [s]", "gust run [s]", "steps", "Newton iters", "peak RBM [N·m]"
+        "{:>10} {:>9} {:>12} {:>12} {:>7} {:>12} {:>16}",
+        "kinematics",
+        "trim [s]",
+        "gust run [s]",
+        "median [s]",
+        "steps",
+        "Newton iters",
+        "peak RBM [N·m]"
     );
     for r in &rows {
         println!(
-            "{:>10} {:>9.4} {:>12.4} {:>7} {:>12} {:>16.6e}",
+            "{:>10} {:>9.4} {:>12.4} {:>12.4} {:>7} {:>12} {:>16.6e}",
             format!("{:?}", r.kinematics),
             r.trim_s,
             r.gust_run_s,
+            r.gust_run_median_s,
             r.steps,
             r.newton_iterations,
             r.peak_root_bending_moment
