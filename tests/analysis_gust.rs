@@ -246,3 +246,55 @@ fn softer_wing_increases_the_nonlinear_increment() {
         );
     }
 }
+
+/// DESIGN §7 / issue 5 deliverable 3: tip deflections and rigid-body motion. An up gust lifts
+/// the aircraft and, the tail meeting it later, pitches it nose down; the wing tips bend up
+/// with the root bending moment (peaks at the same instant), symmetrically; the 1-g shape is
+/// the same linearly and nonlinearly at these small static deflections (< 0.5 % apart).
+#[test]
+fn tip_deflection_and_rigid_body_motion_follow_the_gust() {
+    let s = setup();
+    let max = |v: &[f64]| v.iter().copied().fold(f64::MIN, f64::max);
+    let min = |v: &[f64]| v.iter().copied().fold(f64::MAX, f64::min);
+    let mut one_g = Vec::new();
+    for k in [0, 1] {
+        let r = run(&s, k, 24.05, GustSign::Up, 10.0 / 140.0 + 1.0);
+        let tip = |name: &str| {
+            r.tips
+                .iter()
+                .find(|t| t.name == name)
+                .unwrap_or_else(|| panic!("{name} in {:?}", r.tips.iter().map(|t| &t.name)))
+                .deflection
+                .clone()
+        };
+        let (right, left) = (tip("wing_right_tip"), tip("wing_left_tip"));
+        let rb = &r.rigid_body;
+        println!(
+            "{:?}: tip 1-g {:.3} m, max {:.3} m; plunge max {:.3} m; pitch min {:.3}°",
+            r.kinematics,
+            right[0],
+            max(&right),
+            max(&rb.plunge),
+            min(&rb.pitch).to_degrees()
+        );
+        assert!(right[0] > 0.05 && max(&right) > 2.0 * right[0], "{right:?}");
+        for (a, b) in right.iter().zip(&left) {
+            assert!((a - b).abs() <= 1e-6 * right[0].abs(), "{a} vs {b}");
+        }
+        assert_eq!(rb.plunge[0], 0.0);
+        assert!(max(&rb.plunge) > 0.3, "lifted: {}", max(&rb.plunge));
+        assert!(min(&rb.pitch) < -0.005, "nose down: {}", min(&rb.pitch));
+        assert!(rb.roll.iter().all(|x| x.abs() < 1e-9), "no roll");
+        let bending = history(&r, "wing_root_right");
+        let at = |v: &[f64]| (0..v.len()).max_by(|&a, &b| v[a].total_cmp(&v[b]));
+        let (i_tip, i_rbm) = (at(&right).expect("samples"), at(bending).expect("samples"));
+        assert!(
+            (r.times[i_tip] - r.times[i_rbm]).abs() <= 0.02,
+            "tip peak at {} s, RBM peak at {} s",
+            r.times[i_tip],
+            r.times[i_rbm]
+        );
+        one_g.push(right[0]);
+    }
+    assert!(((one_g[1] - one_g[0]) / one_g[0]).abs() < 5e-3, "{one_g:?}");
+}

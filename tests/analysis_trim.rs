@@ -91,3 +91,26 @@ fn gbj_paper_gust_linear_and_nonlinear() {
         }
     }
 }
+
+/// A very flexible wing far from its jig: GBJ at Î₁₁ = 0.25 pulling n = 3 (tip ≈ 3.5 m, a
+/// third of the semi-span). Newton from the jig does not reach this equilibrium in one go; the
+/// load-factor continuation does, and the trim still meets W1's tolerances.
+#[test]
+fn very_flexible_wing_trims_at_three_g_by_continuation() {
+    use flexloads::study::{Parameter, apply};
+    let applied = apply(&gbj(1), &Parameter::WingStiffness.deltas(0.25)).expect("delta applies");
+    let v = applied.model.validate().expect("valid");
+    let system = common::gbj_aeroelastic(&v, 3.0);
+    let t = trim(&system, Kinematics::Nonlinear, &TrimOptions::default()).expect("trims");
+    let r = &t.report;
+    println!("{r:?}");
+    assert!(((r.lift - r.weight) / r.weight).abs() < 1e-6, "{r:?}");
+    assert!(
+        r.pitching_moment_about_cg.abs() < 1e-6 * r.weight * 3.564,
+        "{r:?}"
+    );
+    assert!(
+        r.angle_of_attack_deg > 5.0 && r.angle_of_attack_deg < 20.0,
+        "{r:?}"
+    );
+}

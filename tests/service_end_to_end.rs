@@ -135,6 +135,26 @@ fn end_to_end(database_url: &str) {
         .filter_map(Value::as_f64)
         .collect();
     assert_eq!(bm.len(), h["time"].as_array().map_or(0, Vec::len));
+    // The rigid-body states and a tip deflection of the same run, by series group.
+    let rb = api.ok(&format!("/v1/runs/{run_id}/histories?station=rigid_body"));
+    for q in [
+        "plunge",
+        "plunge_rate",
+        "pitch",
+        "pitch_rate",
+        "roll",
+        "yaw",
+    ] {
+        assert_eq!(rb[q].as_array().map(Vec::len), Some(bm.len()), "{q}");
+    }
+    let tip = api.ok(&format!(
+        "/v1/runs/{run_id}/histories?station=wing_right_tip"
+    ));
+    let deflection = tip["deflection"].as_array().expect("tip deflection");
+    assert!(
+        deflection[0].as_f64().is_some_and(|d| d > 0.1),
+        "1-g tip up"
+    );
     let stored_max = run["result"]["stations"][0]["max"].as_f64().expect("max");
     let history_max = bm.iter().cloned().fold(f64::MIN, f64::max);
     assert!(

@@ -185,8 +185,13 @@ impl AeroelasticModel {
 
     /// Gravity load case at the flight's load factor (along the flight-path vertical).
     pub fn gravity(&self) -> LoadCase {
+        self.gravity_at(self.flight.load_factor)
+    }
+
+    /// Gravity load case at load factor `n` (along the flight-path vertical).
+    pub fn gravity_at(&self, n: f64) -> LoadCase {
         LoadCase {
-            gravity: Some(self.vertical() * (-self.flight.gravity * self.flight.load_factor)),
+            gravity: Some(self.vertical() * (-self.flight.gravity * n)),
             ..Default::default()
         }
     }

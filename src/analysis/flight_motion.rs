@@ -32,6 +32,20 @@ pub struct RigidBodyHistory {
     pub yaw: Vec<f64>,
 }
 
+impl RigidBodyHistory {
+    /// Every series with its name and SI unit (`m`, `m_s`, `rad`, `rad_s`).
+    pub fn series(&self) -> [(&'static str, &'static str, &[f64]); 6] {
+        [
+            ("plunge", "m", &self.plunge),
+            ("plunge_rate", "m_s", &self.plunge_rate),
+            ("pitch", "rad", &self.pitch),
+            ("pitch_rate", "rad_s", &self.pitch_rate),
+            ("roll", "rad", &self.roll),
+            ("yaw", "rad", &self.yaw),
+        ]
+    }
+}
+
 /// Elastic out-of-plane deflection of a lifting-surface tip in the body frame [m], from jig.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct TipDeflectionHistory {

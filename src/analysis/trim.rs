@@ -164,17 +164,21 @@ pub fn trim(
     kinematics: Kinematics,
     options: &TrimOptions,
 ) -> Result<TrimState, TrimError> {
+    let n = system.flight.load_factor;
     if kinematics == Kinematics::Nonlinear {
-        return trim_about(system, kinematics, options);
+        return match trim_about(system, kinematics, options, n, None) {
+            Err(TrimError::NotConverged { .. }) if n != 0.0 => continued_trim(system, options),
+            done => done,
+        };
     }
-    let mut t = trim_about(system, kinematics, options)?;
+    let mut t = trim_about(system, kinematics, options, n, None)?;
     let mut iterations = t.report.iterations;
     for _ in 0..LINEARISATION_PASSES {
         let attitude = t.report.angle_of_attack_deg.to_radians();
         let reference = system
             .linearised_at(attitude, &t.controls)
             .map_err(|e| TrimError::Aero(e.to_string()))?;
-        let mut next = trim_about(&reference, kinematics, options)?;
+        let mut next = trim_about(&reference, kinematics, options, n, None)?;
         iterations += next.report.iterations;
         next.report.iterations = iterations;
         let rotation = next.report.angle_of_attack_deg.to_radians() - attitude;
@@ -190,11 +194,56 @@ pub fn trim(
     })
 }
 
-/// Trims about the expansion point of `system` (its attitude and reference controls).
+/// Load-factor stages of a nonlinear trim that did not converge from the jig in one go.
+const CONTINUATION_STAGES: [usize; 2] = [4, 16];
+
+/// A nonlinear trim reached by continuation in the load factor, n·k/K for k = 1 … K, each
+/// stage from the previous equilibrium (a very flexible wing whose 1-g shape is too far from
+/// the jig for Newton to reach at once); the first stage count that gets through wins.
+fn continued_trim(
+    system: &AeroelasticModel,
+    options: &TrimOptions,
+) -> Result<TrimState, TrimError> {
+    let n = system.flight.load_factor;
+    let mut failure = None;
+    'stages: for stages in CONTINUATION_STAGES {
+        let mut reached: Option<TrimState> = None;
+        let mut iterations = 0;
+        for k in 1..=stages {
+            let factor = n * k as f64 / stages as f64;
+            match trim_about(
+                system,
+                Kinematics::Nonlinear,
+                options,
+                factor,
+                reached.as_ref(),
+            ) {
+                Ok(t) => {
+                    iterations += t.report.iterations;
+                    reached = Some(t);
+                }
+                Err(e) => {
+                    failure = Some(e);
+                    continue 'stages;
+                }
+            }
+        }
+        if let Some(mut t) = reached {
+            t.report.iterations = iterations;
+            return Ok(t);
+        }
+    }
+    Err(failure.unwrap_or(TrimError::Singular("no continuation stage")))
+}
+
+/// Trims at load factor `load_factor` about the expansion point of `system` (its attitude and
+/// reference controls), from `start` (an equilibrium) or from the jig at rest.
 fn trim_about(
     system: &AeroelasticModel,
     kinematics: Kinematics,
     options: &TrimOptions,
+    load_factor: f64,
+    start: Option<&TrimState>,
 ) -> Result<TrimState, TrimError> {
     let s: &NonlinearStructure = &system.structure;
     let lin = &s.linear;
@@ -202,7 +251,7 @@ fn trim_about(
         return Err(TrimError::NoTrimVariable);
     }
     let mp = lin.mass_properties();
-    let weight = mp.mass * system.flight.gravity * system.flight.load_factor;
+    let weight = mp.mass * system.flight.gravity * load_factor;
     // Force scale of the convergence test: the weight, or (for n·g = 0) 1e-3 of q·S.
     let area: f64 = system.aero.strips().strips().iter().map(|s| s.area).sum();
     let force_scale =
@@ -218,12 +267,17 @@ fn trim_about(
     ];
     let vertical = system.vertical();
     let blocks = lin.dofs.owners.len();
-    let mut state = state_at_rest(
-        s,
-        Configuration::reference(lin),
-        vec![Vector3::zeros(); blocks],
-    );
-    let mut controls = vec![0.0; system.control_count()];
+    let (mut state, mut controls) = match start {
+        Some(t) => (t.state.clone(), t.controls.clone()),
+        None => (
+            state_at_rest(
+                s,
+                Configuration::reference(lin),
+                vec![Vector3::zeros(); blocks],
+            ),
+            vec![0.0; system.control_count()],
+        ),
+    };
     let static_c = IterationCoefficients {
         step: f64::INFINITY,
         beta_p: 0.0,
@@ -234,7 +288,7 @@ fn trim_about(
     let mut worst = f64::INFINITY;
     for it in 1..=options.max_iterations {
         let SteadyLoads { dead, lag, .. } = steady_loads(system, &state, kinematics, &controls)?;
-        let mut case = system.gravity();
+        let mut case = system.gravity_at(load_factor);
         case.dead = dead;
         let (mut r, mut t, floor) = match kinematics {
             Kinematics::Nonlinear => {

@@ -101,16 +101,8 @@ fn csv(histories: &[GustResponse]) -> String {
                 columns.push(values);
             }
         }
-        let rb = &h.rigid_body;
-        for (q, values) in [
-            ("plunge_m", &rb.plunge),
-            ("plunge_rate_m_s", &rb.plunge_rate),
-            ("pitch_rad", &rb.pitch),
-            ("pitch_rate_rad_s", &rb.pitch_rate),
-            ("roll_rad", &rb.roll),
-            ("yaw_rad", &rb.yaw),
-        ] {
-            let _ = write!(out, ",{k}_{q}");
+        for (q, unit, values) in h.rigid_body.series() {
+            let _ = write!(out, ",{k}_{q}_{unit}");
             columns.push(values);
         }
         for t in &h.tips {

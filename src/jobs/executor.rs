@@ -163,9 +163,9 @@ pub const RIGID_BODY: &str = "rigid_body";
 /// A run's series: `time`, the station loads, the rigid-body states and the tip deflections.
 fn histories(r: &GustResponse) -> SeriesSet {
     let mut set = SeriesSet::default();
-    let mut push = |name: String, values: &Vec<f64>| {
+    let mut push = |name: String, values: &[f64]| {
         set.names.push(name);
-        set.series.push(values.clone());
+        set.series.push(values.to_vec());
     };
     push("time".into(), &r.times);
     for s in &r.stations {
@@ -177,15 +177,7 @@ fn histories(r: &GustResponse) -> SeriesSet {
             push(format!("{}/{q}", s.name), values);
         }
     }
-    let rb = &r.rigid_body;
-    for (q, values) in [
-        ("plunge", &rb.plunge),
-        ("plunge_rate", &rb.plunge_rate),
-        ("pitch", &rb.pitch),
-        ("pitch_rate", &rb.pitch_rate),
-        ("roll", &rb.roll),
-        ("yaw", &rb.yaw),
-    ] {
+    for (q, _, values) in r.rigid_body.series() {
         push(format!("{RIGID_BODY}/{q}"), values);
     }
     for t in &r.tips {
