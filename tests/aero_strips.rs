@@ -602,3 +602,80 @@ fn large_rotation_keeps_lift_perpendicular_to_the_relative_wind() {
     println!("60° rotation: worst relative error {worst:.1e}");
     assert!(worst < 1e-12, "{worst:e}");
 }
+
+/// Model axes pitched by θ from the flight path (`FlightCondition::attitude`, the frame of linear
+/// runs expanded at a trimmed attitude) are a change of frame only: the strips at rest in the
+/// jig, seen in pitched axes, carry the loads of the jig rigidly pitched by θ in flight-path
+/// axes, rotated into the body (F_body = Rᵀ F), with the vertical gust penetrating along the
+/// flight path; and the linear mode's reference loads there are the nonlinear ones.
+#[test]
+fn pitched_model_axes_are_a_change_of_frame() {
+    let s = strips(&model());
+    let theta = 4f64.to_radians();
+    let r = rotation(V3::y() * theta);
+    let pitched = FlightCondition {
+        attitude: theta,
+        ..FLIGHT
+    };
+    let profile = GustProfile::new(20.0, 15.0, GustDirection::Vertical, GustSign::Up)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let gust =
+        GustEncounter::new(profile, FLIGHT.airspeed, -10.0).unwrap_or_else(|e| panic!("{e}"));
+    let t = 0.1;
+    let loads = |flight: FlightCondition, nodes: &[NodeMotion]| {
+        let aero = StripAero::new(s.clone(), flight, AeroOptions::default(), &[0.02])
+            .unwrap_or_else(|e| panic!("{e}"));
+        let g = aero
+            .gust_at_leading_edges(Kinematics::Nonlinear, nodes, &gust, t)
+            .unwrap_or_else(|e| panic!("{e}"));
+        let mut state = AeroState {
+            nodes,
+            accelerations: None,
+            lag: &[],
+            gust: &g,
+            controls: &[0.02],
+        };
+        let lag = aero
+            .steady_lag_states(Kinematics::Nonlinear, &state)
+            .unwrap_or_else(|e| panic!("{e}"));
+        state.lag = &lag;
+        let nonlinear = aero
+            .evaluate(Kinematics::Nonlinear, &state)
+            .unwrap_or_else(|e| panic!("{e}"));
+        let linear = aero
+            .evaluate(Kinematics::Linear, &state)
+            .unwrap_or_else(|e| panic!("{e}"));
+        (nonlinear.nodal, linear.nodal)
+    };
+    let at_rest = |x: V3, r: Matrix3<f64>| NodeMotion {
+        x,
+        r,
+        v: V3::zeros(),
+        omega: V3::zeros(),
+    };
+    let jig: Vec<NodeMotion> = s
+        .jig_positions()
+        .iter()
+        .map(|&x| at_rest(x, Matrix3::identity()))
+        .collect();
+    let turned: Vec<NodeMotion> = s
+        .jig_positions()
+        .iter()
+        .map(|&x| at_rest(r * x, r))
+        .collect();
+    let (body, body_linear) = loads(pitched, &jig);
+    let (earth, _) = loads(FLIGHT, &turned);
+    let scale = earth.iter().map(|f| f.norm()).fold(0.0, f64::max);
+    assert!(scale > 0.0);
+    let mut worst: f64 = 0.0;
+    for ((b, e), l) in body.iter().zip(&earth).zip(&body_linear) {
+        let rotated_force = r.transpose() * V3::new(e[0], e[1], e[2]);
+        let rotated_moment = r.transpose() * V3::new(e[3], e[4], e[5]);
+        worst = worst
+            .max((V3::new(b[0], b[1], b[2]) - rotated_force).norm() / scale)
+            .max((V3::new(b[3], b[4], b[5]) - rotated_moment).norm() / scale)
+            .max((b - l).norm() / scale);
+    }
+    println!("pitched axes against a pitched jig: worst {worst:.1e} of the largest nodal load");
+    assert!(worst < 1e-10, "{worst:e}");
+}

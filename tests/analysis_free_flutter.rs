@@ -299,7 +299,9 @@ fn soft_wing_flutter_free_and_clamped() {
         }],
     };
     let clamped = clamped.validate().expect("valid");
-    let f = options(60.0, 240.0, 19);
+    // From 80 m/s: at 60 m/s the trim needs a 25° strip incidence, beyond attached flow
+    // (TrimError::BeyondAttachedFlow); the flutter speed is near 150 m/s either way.
+    let f = options(80.0, 240.0, 17);
     let c = flutter_sweep(&clamped, &f).expect("clamped sweep");
     let (vc, wc) = (
         c.flutter_speed().expect("clamped flutter"),
@@ -364,8 +366,13 @@ fn failures_are_typed() {
     };
     match free_flutter_sweep(&soft, &slow) {
         Err(FlutterError::Trim { speed, source }) => {
+            // At 40 m/s the soft GBJ needs α ≈ 44°: beyond attached flow, a stated reason.
             println!("{source}");
             assert_eq!(speed, 40.0);
+            assert!(
+                matches!(source, TrimError::BeyondAttachedFlow { .. }),
+                "{source:?}"
+            );
         }
         other => panic!("expected a trim failure, got {other:?}"),
     }

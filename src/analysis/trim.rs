@@ -88,13 +88,24 @@ pub enum TrimError {
     Singular(&'static str),
     #[error("strip aerodynamics: {0}")]
     Aero(String),
+    #[error(
+        "the trim needs a strip incidence of {incidence_deg:.1}°, beyond the {limit_deg:.0}° of \
+         attached flow the strip theory (no stall model) is valid for: the speed is too low or \
+         the load factor too high to trim"
+    )]
+    BeyondAttachedFlow { incidence_deg: f64, limit_deg: f64 },
 }
+
+/// Largest strip incidence a trim may need: strip theory has a linear lift curve and no stall.
+pub const MAX_TRIM_INCIDENCE_DEG: f64 = 20.0;
 
 /// Steady strip loads with their lag states.
 struct SteadyLoads {
     dead: Vec<NodalLoad>,
     lag: Vec<f64>,
     nodal: Vec<Vector6<f64>>,
+    /// Largest |α_in| of the strips [rad].
+    max_incidence: f64,
 }
 
 /// Steady strip loads (lags in equilibrium) as nodal loads, with the lag states.
@@ -136,10 +147,16 @@ fn steady_loads(
             moment: Vector3::new(f[3], f[4], f[5]),
         })
         .collect();
+    let max_incidence = loads
+        .strips
+        .iter()
+        .map(|l| l.incidence.abs())
+        .fold(0.0, f64::max);
     Ok(SteadyLoads {
         dead,
         lag,
         nodal: loads.nodal,
+        max_incidence,
     })
 }
 
@@ -222,6 +239,7 @@ fn continued_trim(
                     iterations += t.report.iterations;
                     reached = Some(t);
                 }
+                Err(e @ TrimError::BeyondAttachedFlow { .. }) => return Err(e),
                 Err(e) => {
                     failure = Some(e);
                     continue 'stages;
@@ -287,7 +305,12 @@ fn trim_about(
     let reference = Configuration::reference(lin);
     let mut worst = f64::INFINITY;
     for it in 1..=options.max_iterations {
-        let SteadyLoads { dead, lag, .. } = steady_loads(system, &state, kinematics, &controls)?;
+        let SteadyLoads {
+            dead,
+            lag,
+            max_incidence,
+            ..
+        } = steady_loads(system, &state, kinematics, &controls)?;
         let mut case = system.gravity_at(load_factor);
         case.dead = dead;
         let (mut r, mut t, floor) = match kinematics {
@@ -336,6 +359,12 @@ fn trim_about(
         }
         worst = r.iter().map(|x| x.abs()).fold(0.0, f64::max);
         if worst <= (options.tolerance * force_scale).max(floor) {
+            if max_incidence.to_degrees() > MAX_TRIM_INCIDENCE_DEG {
+                return Err(TrimError::BeyondAttachedFlow {
+                    incidence_deg: max_incidence.to_degrees(),
+                    limit_deg: MAX_TRIM_INCIDENCE_DEG,
+                });
+            }
             let reactions = [r[support[0]], r[support[1]], r[support[2]]];
             return Ok(finish(
                 system,
