@@ -601,6 +601,19 @@ components:
               max_time: { type: number }
               min: { type: number }
               min_time: { type: number }
+        tips:
+          type: array
+          description: "Elastic tip deflection of every wing and tail tip (body frame, from the jig, positive up) [m]."
+          items:
+            type: object
+            required: [tip, one_g, max, max_time, min, min_time]
+            properties:
+              tip: { type: string }
+              one_g: { type: number }
+              max: { type: number }
+              max_time: { type: number }
+              min: { type: number }
+              min_time: { type: number }
         diagnostics:
           type: object
           required: [steps, newton_iterations, worst_residual, wall_time_s]

@@ -155,6 +155,18 @@ fn end_to_end(database_url: &str) {
         deflection[0].as_f64().is_some_and(|d| d > 0.1),
         "1-g tip up"
     );
+    // … and the stored tip peaks are those of that history.
+    let tip_peak = &run["result"]["tips"][0];
+    assert_eq!(tip_peak["tip"], "wing_right_tip");
+    let deflection_max = deflection
+        .iter()
+        .filter_map(Value::as_f64)
+        .fold(f64::MIN, f64::max);
+    let stored_tip = tip_peak["max"].as_f64().expect("tip max");
+    assert!(
+        ((deflection_max - stored_tip) / stored_tip).abs() < 1e-6,
+        "{deflection_max} vs {stored_tip}"
+    );
     let stored_max = run["result"]["stations"][0]["max"].as_f64().expect("max");
     let history_max = bm.iter().cloned().fold(f64::MIN, f64::max);
     assert!(

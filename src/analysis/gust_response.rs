@@ -273,32 +273,7 @@ pub fn gust_response(
 }
 
 fn peaks_of(h: &StationHistory, times: &[f64]) -> StationPeaks {
-    let m = &h.bending_moment;
-    let one_g = m.first().copied().unwrap_or(0.0);
-    let (mut max, mut min) = (
-        Peak {
-            value: one_g,
-            time: 0.0,
-        },
-        Peak {
-            value: one_g,
-            time: 0.0,
-        },
-    );
-    for (v, t) in m.iter().zip(times) {
-        if *v > max.value {
-            max = Peak {
-                value: *v,
-                time: *t,
-            };
-        }
-        if *v < min.value {
-            min = Peak {
-                value: *v,
-                time: *t,
-            };
-        }
-    }
+    let (one_g, max, min) = extremes(&h.bending_moment, times);
     StationPeaks {
         name: h.name.clone(),
         one_g,
@@ -307,4 +282,23 @@ fn peaks_of(h: &StationHistory, times: &[f64]) -> StationPeaks {
         increment_up: max.value - one_g,
         increment_down: min.value - one_g,
     }
+}
+
+/// The first value (the trimmed state) and the largest and smallest values with their times.
+pub fn extremes(values: &[f64], times: &[f64]) -> (f64, Peak, Peak) {
+    let first = values.first().copied().unwrap_or(0.0);
+    let start = Peak {
+        value: first,
+        time: times.first().copied().unwrap_or(0.0),
+    };
+    let (mut max, mut min) = (start, start);
+    for (&value, &time) in values.iter().zip(times) {
+        if value > max.value {
+            max = Peak { value, time };
+        }
+        if value < min.value {
+            min = Peak { value, time };
+        }
+    }
+    (first, max, min)
 }

@@ -31,6 +31,6 @@ pub use model_summary::{
 pub use request::{
     ANALYSIS_SCHEMA, AnalysisError, AnalysisOptions, AnalysisRequest, AnalysisResult, FlightSpec,
     GustAxis, GustSense, GustSpec, Increment, KinematicsChoice, ModelSource, RunResult,
-    StationResult, run_analysis,
+    StationResult, TipResult, run_analysis,
 };
 pub use trim::{TrimError, TrimOptions, TrimReport, TrimState, trim};

@@ -5,7 +5,7 @@ use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 use super::aeroelastic::{AeroelasticError, AeroelasticModel, FlightPoint};
-use super::gust_response::{GustResponse, GustRunError, GustRunOptions, gust_response};
+use super::gust_response::{GustResponse, GustRunError, GustRunOptions, extremes, gust_response};
 use super::trim::{TrimError, TrimOptions, TrimReport, trim};
 use crate::aero::{GustDirection, GustEncounter, GustError, GustProfile, GustSign};
 use crate::model::{StickModel, ValidatedModel};
@@ -157,12 +157,25 @@ pub struct StationResult {
     pub min_time: f64,
 }
 
+/// Trimmed, largest and smallest elastic deflection of a lifting-surface tip [m].
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TipResult {
+    pub tip: String,
+    pub one_g: f64,
+    pub max: f64,
+    pub max_time: f64,
+    pub min: f64,
+    pub min_time: f64,
+}
+
 /// One kinematics' trim and gust response.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RunResult {
     pub kinematics: Kinematics,
     pub trim: TrimReport,
     pub stations: Vec<StationResult>,
+    /// Tip deflections (body frame, from the jig, positive up).
+    pub tips: Vec<TipResult>,
     pub diagnostics: super::gust_response::RunDiagnostics,
 }
 
@@ -182,6 +195,21 @@ impl RunResult {
                     max_time: p.max.time,
                     min: p.min.value,
                     min_time: p.min.time,
+                })
+                .collect(),
+            tips: response
+                .tips
+                .iter()
+                .map(|t| {
+                    let (one_g, max, min) = extremes(&t.deflection, &response.times);
+                    TipResult {
+                        tip: t.name.clone(),
+                        one_g,
+                        max: max.value,
+                        max_time: max.time,
+                        min: min.value,
+                        min_time: min.time,
+                    }
                 })
                 .collect(),
             diagnostics: response.diagnostics,
