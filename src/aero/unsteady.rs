@@ -347,34 +347,11 @@ impl StripAero {
         self.check(state)?;
         match mode {
             Kinematics::Linear => Ok(self.linear.evaluate(&self.strips, state)),
-            Kinematics::Nonlinear => {
-                let n = self.strips.len();
-                let mut out = AeroLoads {
-                    nodal: vec![Vector6::zeros(); self.strips.node_count()],
-                    lag_rates: Vec::with_capacity(LAG_STATES_PER_STRIP * n),
-                    strips: Vec::with_capacity(n),
-                };
-                for (k, s) in self.strips.strips().iter().enumerate() {
-                    let kin = kinematics(s, state.nodes, state.accelerations);
-                    let (load, rates) = strip_loads(
-                        s,
-                        &kin,
-                        &self.flight,
-                        &self.options,
-                        &strip_inputs(s, k, state),
-                    );
-                    transfer(
-                        &s.attachment,
-                        &kin.levers,
-                        load.force,
-                        load.moment,
-                        &mut out.nodal,
-                    );
-                    out.lag_rates.extend_from_slice(&rates);
-                    out.strips.push(load);
-                }
-                Ok(out)
-            }
+            // The advancing pass with the lags left as they are (z′ = z: no lift change).
+            Kinematics::Nonlinear => self.evaluate_advancing_lags(state, &mut |k, _| {
+                let l = &state.lag[LAG_STATES_PER_STRIP * k..LAG_STATES_PER_STRIP * (k + 1)];
+                [l[0], l[1], l[2], l[3]]
+            }),
         }
     }
 

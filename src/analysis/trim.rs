@@ -89,6 +89,11 @@ pub enum TrimError {
     #[error("strip aerodynamics: {0}")]
     Aero(String),
     #[error(
+        "the linear trim's attitude did not settle in {passes} re-linearisations (last change \
+         {rotation_deg:e}°)"
+    )]
+    AttitudeNotSettled { passes: usize, rotation_deg: f64 },
+    #[error(
         "the trim needs a strip incidence of {incidence_deg:.1}°, beyond the {limit_deg:.0}° of \
          attached flow the strip theory (no stall model) is valid for: the speed is too low or \
          the load factor too high to trim"
@@ -190,6 +195,7 @@ pub fn trim(
     }
     let mut t = trim_about(system, kinematics, options, n, None)?;
     let mut iterations = t.report.iterations;
+    let mut last_rotation = f64::INFINITY;
     for _ in 0..LINEARISATION_PASSES {
         let attitude = t.report.angle_of_attack_deg.to_radians();
         let reference = system
@@ -199,15 +205,16 @@ pub fn trim(
         iterations += next.report.iterations;
         next.report.iterations = iterations;
         let rotation = next.report.angle_of_attack_deg.to_radians() - attitude;
+        last_rotation = rotation;
         next.linearisation = Some(Arc::new(reference));
         t = next;
         if rotation.abs() <= ATTITUDE_TOLERANCE {
             return Ok(t);
         }
     }
-    Err(TrimError::NotConverged {
-        iterations,
-        residual: f64::NAN,
+    Err(TrimError::AttitudeNotSettled {
+        passes: LINEARISATION_PASSES,
+        rotation_deg: last_rotation.to_degrees(),
     })
 }
 

@@ -49,18 +49,16 @@ impl DampingImages {
             algorithmic: vec![0.0; n],
             acceleration: vec![0.0; n],
         };
-        for (i, ct) in c_theta.iter().enumerate() {
-            let (v, a_alg, a) = sc.advance(
-                h,
-                *ct,
-                self.velocity[i],
-                self.algorithmic[i],
-                self.acceleration[i],
-            );
-            next.velocity[i] = v;
-            next.algorithmic[i] = a_alg;
-            next.acceleration[i] = a;
-        }
+        sc.advance_all(
+            h,
+            c_theta,
+            [&self.velocity, &self.algorithmic, &self.acceleration],
+            [
+                &mut next.velocity,
+                &mut next.algorithmic,
+                &mut next.acceleration,
+            ],
+        );
         next
     }
 }

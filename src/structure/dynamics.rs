@@ -549,19 +549,20 @@ impl<'a> TransientSolver<'a> {
 
     /// Newmark/α relations: accelerations and velocities at n+1 from Θ.
     fn kinematic_update(&self, state: &DynamicState, theta: &[f64], next: &mut DynamicState) {
-        let (h, sc) = (self.options.step, self.options.scheme);
-        for (i, th) in theta.iter().enumerate() {
-            let (v, a_alg, a) = sc.advance(
-                h,
-                *th,
-                state.velocity[i],
-                state.algorithmic_acceleration[i],
-                state.acceleration[i],
-            );
-            next.velocity[i] = v;
-            next.algorithmic_acceleration[i] = a_alg;
-            next.acceleration[i] = a;
-        }
+        self.options.scheme.advance_all(
+            self.options.step,
+            theta,
+            [
+                &state.velocity,
+                &state.algorithmic_acceleration,
+                &state.acceleration,
+            ],
+            [
+                &mut next.velocity,
+                &mut next.algorithmic_acceleration,
+                &mut next.acceleration,
+            ],
+        );
     }
 
     /// Rotation of a block's node (identity for linear kinematics).

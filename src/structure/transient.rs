@@ -57,6 +57,16 @@ impl GeneralizedAlpha {
             / (1.0 - self.alpha_f);
         (next_v, next_alg, next_a)
     }
+
+    /// [`GeneralizedAlpha::advance`] of every component: `from` = (v, a_alg, a) at n, `to` the
+    /// same at n+1.
+    pub fn advance_all(&self, h: f64, theta: &[f64], from: [&[f64]; 3], to: [&mut [f64]; 3]) {
+        let [v, a_alg, a] = from;
+        let [next_v, next_alg, next_a] = to;
+        for (i, th) in theta.iter().enumerate() {
+            (next_v[i], next_alg[i], next_a[i]) = self.advance(h, *th, v[i], a_alg[i], a[i]);
+        }
+    }
 }
 
 /// Time-integration settings.
