@@ -404,7 +404,7 @@ components:
       description: "An API key `flx_<id>_<secret>` from `flexloads keys create`."
   parameters:
     id: { name: id, in: path, required: true, schema: { type: string } }
-    station: { name: station, in: query, required: true, description: "A monitoring station (e.g. wing_root_right: its loads), `rigid_body` (plunge, pitch, roll, yaw and rates since the trimmed state), or a lifting-surface tip (e.g. wing_right_tip: its elastic deflection from jig in the body frame).", schema: { type: string } }
+    station: { name: station, in: query, required: true, description: "A monitoring station (e.g. wing_root_right: its loads), `rigid_body` (plunge, pitch, roll, yaw and rates since the trimmed state), a lifting-surface tip (e.g. wing_right_tip: its elastic deflection from jig in the body frame), or `tail_downwash` (epsilon, the wing's downwash angle at the horizontal tail in rad).", schema: { type: string } }
     limit: { name: limit, in: query, schema: { type: integer, minimum: 1, maximum: 500, default: 50 } }
     offset: { name: offset, in: query, schema: { type: integer, minimum: 0, default: 0 } }
   responses:

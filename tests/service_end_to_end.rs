@@ -155,6 +155,15 @@ fn end_to_end(database_url: &str) {
         deflection[0].as_f64().is_some_and(|d| d > 0.1),
         "1-g tip up"
     );
+    // The wing's downwash at the tail: positive (the wing lifts) from the trimmed value on.
+    let dw = api.ok(&format!("/v1/runs/{run_id}/histories?station=tail_downwash"));
+    let epsilon = dw["epsilon"].as_array().expect("tail downwash");
+    assert_eq!(epsilon.len(), bm.len());
+    assert!(
+        epsilon[0].as_f64().is_some_and(|e| e > 0.0 && e < 0.1),
+        "trimmed downwash {:?}",
+        epsilon[0]
+    );
     // … and the stored tip peaks are those of that history.
     let tip_peak = &run["result"]["tips"][0];
     assert_eq!(tip_peak["tip"], "wing_right_tip");

@@ -1,7 +1,8 @@
 //! The aerodynamics layer (DESIGN §5–§6): what the air does to the lifting surfaces.
 //!
 //! Owns the steady vortex-lattice solution of the undeformed planform ([`vlm`]: 3D lift-slope
-//! corrections for strip theory, the wing's downwash at the tail), the discrete 1-cos gusts
+//! corrections for strip theory, the wing's downwash gradient at the tail) and its delayed
+//! downwash on the tail strips ([`downwash`]), the discrete 1-cos gusts
 //! with their penetration and the CS-25.341(a) design velocities ([`gust`]), the strips of the
 //! lifting surfaces ([`strips`]) with their motion interpolation and consistent load transfer
 //! ([`motion`]), unsteady strip theory with Wagner/Küssner lag states in nonlinear and linear
@@ -11,6 +12,7 @@
 //! service; it sees the aircraft only through [`crate::model::ValidatedModel`], node motions
 //! ([`NodeMotion`]) and plain geometry, SI units throughout, no I/O.
 
+pub mod downwash;
 pub mod gust;
 pub mod linear;
 pub mod motion;
@@ -18,6 +20,7 @@ pub mod strips;
 pub mod unsteady;
 pub mod vlm;
 
+pub use downwash::{TailDownwash, WingAngleHistory};
 pub use gust::{
     Alleviation, Cs25Gust, DesignWeights, GustDirection, GustEncounter, GustError, GustProfile,
     GustSign, cs25_gradients, design_gust_velocity, eas_to_tas, reference_gust_velocity,

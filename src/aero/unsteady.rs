@@ -32,6 +32,7 @@
 use nalgebra::{Vector3, Vector6};
 
 use super::gust::GustEncounter;
+use super::downwash::TailDownwash;
 use super::linear::LinearAero;
 use super::motion::{NodeAcceleration, NodeMotion, StripKinematics, kinematics, transfer};
 use super::strips::{AeroStrip, AeroStrips, ChordPoint, StripError, check_len};
@@ -207,6 +208,8 @@ pub struct StripAero {
     flight: FlightCondition,
     options: AeroOptions,
     linear: LinearAero,
+    /// The wing's downwash at the tail, when a vortex-lattice gradient is known.
+    downwash: Option<TailDownwash>,
 }
 
 impl StripAero {
@@ -256,7 +259,18 @@ impl StripAero {
             flight,
             options,
             linear,
+            downwash: None,
         })
+    }
+
+    /// The same strips with the wing's downwash on the tail.
+    pub fn with_downwash(self, downwash: Option<TailDownwash>) -> Self {
+        StripAero { downwash, ..self }
+    }
+
+    /// The wing–tail downwash coupling, if any.
+    pub fn downwash(&self) -> Option<&TailDownwash> {
+        self.downwash.as_ref()
     }
 
     pub fn strips(&self) -> &AeroStrips {

@@ -8,6 +8,7 @@ use super::aeroelastic::AeroelasticModel;
 use crate::aero::linear::{COL_LAG, ROW_LOADS};
 use crate::aero::{
     AeroState, GustEncounter, KUSSNER, Kinematics as AeroKinematics, NodeMotion, StripError, WAGNER,
+    WingAngleHistory,
 };
 use crate::structure::{
     DynamicState, ExternalLoads, Forcing, IterationCoefficients, Kinematics, NodalLoad,
@@ -19,6 +20,8 @@ struct StripStep {
     nodal: Vec<nalgebra::Vector6<f64>>,
     lag: Vec<f64>,
     rate: Vec<f64>,
+    /// Per strip the lag targets [α_in, α_g] the lags were advanced with.
+    targets: Vec<[f64; 2]>,
 }
 
 /// The forcing of a gust run: gravity and the unsteady strip loads with their lag states.
@@ -38,10 +41,16 @@ pub struct AeroForcing<'a> {
     last: Option<(DynamicState, StripStep)>,
     /// The last aero tangent and its (h, β′, γ′) bits.
     tangent_cache: Option<([u64; 3], NodeBlocks)>,
+    /// The wing's effective angle at the accepted instants (the delayed downwash at the tail),
+    /// when the aircraft has the coupling.
+    wing_angles: Option<WingAngleHistory>,
 }
 
 /// 6×6 blocks between model nodes.
 type NodeBlocks = Vec<(usize, usize, Matrix6<f64>)>;
+
+/// Lag states and rates at the end of a step, with the targets they were advanced with.
+type LagStep = (Vec<f64>, Vec<f64>, Vec<[f64; 2]>);
 
 impl<'a> AeroForcing<'a> {
     pub fn new(
@@ -52,6 +61,11 @@ impl<'a> AeroForcing<'a> {
         lag: Vec<f64>,
     ) -> Self {
         let n = lag.len();
+        // The run starts from a trim: lags in equilibrium, the downwash steady before t = 0.
+        let wing_angles = system
+            .aero
+            .downwash()
+            .map(|d| WingAngleHistory::steady(0.0, d.steady_wing_angle(&lag)));
         AeroForcing {
             system,
             kinematics,
@@ -63,6 +77,7 @@ impl<'a> AeroForcing<'a> {
             failure: None,
             last: None,
             tangent_cache: None,
+            wing_angles,
         }
     }
 
@@ -139,30 +154,45 @@ impl<'a> AeroForcing<'a> {
         })
     }
 
-    /// Gust velocities at the strips' leading edges (jig positions in linear runs).
+    /// Flow velocities at the strips' leading edges (jig positions in linear runs): the gust,
+    /// and on the tail the wing's downwash of τ earlier.
     fn gust_velocities(
         &self,
         motions: &[NodeMotion],
         time: f64,
     ) -> Result<Vec<Vector3<f64>>, StripError> {
         let aero = &self.system.aero;
-        match &self.gust {
-            Some(g) => aero.gust_at_leading_edges(self.mode(), motions, g, time),
-            None => Ok(vec![Vector3::zeros(); aero.strips().len()]),
+        let mut v = match &self.gust {
+            Some(g) => aero.gust_at_leading_edges(self.mode(), motions, g, time)?,
+            None => vec![Vector3::zeros(); aero.strips().len()],
+        };
+        if let (Some(d), Some(angle)) = (aero.downwash(), self.delayed_wing_angle(time)) {
+            d.add_velocities(angle, aero.flight(), &mut v);
         }
+        Ok(v)
+    }
+
+    /// ᾱ_w(t − τ), the wing angle whose wake reaches the tail at `time`.
+    fn delayed_wing_angle(&self, time: f64) -> Option<f64> {
+        let aero = &self.system.aero;
+        let (d, history) = (aero.downwash()?, self.wing_angles.as_ref()?);
+        Some(history.at(time - d.delay(aero.flight())))
+    }
+
+    /// The wing's downwash ε at the tail at `time` [rad], if the aircraft has the coupling.
+    pub fn tail_downwash(&self, time: f64) -> Option<f64> {
+        let d = self.system.aero.downwash()?;
+        Some(d.gradient * self.delayed_wing_angle(time)?)
     }
 
     /// Linear runs: the lag states and rates at the end of the step from the lag-target rows of
     /// the strip blocks alone (no loads), for a state accepted without being evaluated.
-    fn linear_lags(
-        &self,
-        state: &DynamicState,
-        h: f64,
-    ) -> Result<(Vec<f64>, Vec<f64>), StripError> {
+    fn linear_lags(&self, state: &DynamicState, h: f64) -> Result<LagStep, StripError> {
         let aero = &self.system.aero;
         let targets = self.with_probe(state, |probe| aero.linear_lag_targets(probe))?;
         let speeds = aero.linear().blocks().iter().map(|b| b.reference_airspeed);
-        Ok(self.advance_lags(targets.into_iter().zip(speeds), h))
+        let (lag, rate) = self.advance_lags(targets.iter().copied().zip(speeds), h);
+        Ok((lag, rate, targets))
     }
 
     /// Nodal strip loads, the lag states at the end of a step of size h, and their rates.
@@ -171,10 +201,12 @@ impl<'a> AeroForcing<'a> {
         if self.kinematics == Kinematics::Nonlinear {
             // One pass: the loads at the advanced lags (affine in them at fixed kinematics).
             let (mut lag, mut rate) = (self.lag.clone(), vec![0.0; self.lag.len()]);
+            let mut targets = vec![[0.0; 2]; aero.strips().len()];
             let nodal = self
                 .with_probe(state, |probe| {
                     aero.evaluate_advancing_lags(probe, &mut |k, strip| {
                         let target = [strip.incidence, strip.gust_angle];
+                        targets[k] = target;
                         let (l, r) = self.advance_strip(k, target, strip.airspeed, h);
                         lag[4 * k..4 * k + 4].copy_from_slice(&l);
                         rate[4 * k..4 * k + 4].copy_from_slice(&r);
@@ -182,12 +214,17 @@ impl<'a> AeroForcing<'a> {
                     })
                 })?
                 .nodal;
-            return Ok(StripStep { nodal, lag, rate });
+            return Ok(StripStep {
+                nodal,
+                lag,
+                rate,
+                targets,
+            });
         }
         let (mut nodal, targets) =
             self.with_probe(state, |probe| aero.linear_loads_and_targets(probe))?;
         let speeds = aero.linear().blocks().iter().map(|b| b.reference_airspeed);
-        let (lag, rate) = self.advance_lags(targets.into_iter().zip(speeds), h);
+        let (lag, rate) = self.advance_lags(targets.iter().copied().zip(speeds), h);
         // The linear loads are affine in the lag states: add their columns times the change.
         for (k, block) in aero.linear().blocks().iter().enumerate() {
             let m = &block.matrix;
@@ -200,7 +237,12 @@ impl<'a> AeroForcing<'a> {
                 }
             }
         }
-        Ok(StripStep { nodal, lag, rate })
+        Ok(StripStep {
+            nodal,
+            lag,
+            rate,
+            targets,
+        })
     }
 
     /// ∂z/∂α_in of Wagner state w of strip k for a step h (1 in steady state, h → ∞).
@@ -281,15 +323,22 @@ impl Forcing for AeroForcing<'_> {
 
     fn accept(&mut self, state: &DynamicState) {
         let evaluated = match self.last.take() {
-            Some((last, step)) if same_state(&last, state) => Ok((step.lag, step.rate)),
+            Some((last, step)) if same_state(&last, state) => {
+                Ok((step.lag, step.rate, step.targets))
+            }
             // An exact linear correction accepted unevaluated: its loads are not needed.
             _ if self.kinematics == Kinematics::Linear => self.linear_lags(state, self.step),
             _ => self
                 .evaluate_step(state, self.step)
-                .map(|step| (step.lag, step.rate)),
+                .map(|step| (step.lag, step.rate, step.targets)),
         };
         match evaluated {
-            Ok((lag, rate)) => {
+            Ok((lag, rate, targets)) => {
+                if let (Some(d), Some(history)) =
+                    (self.system.aero.downwash(), self.wing_angles.as_mut())
+                {
+                    history.record(state.time, d.wing_angle(&targets, &lag));
+                }
                 self.lag = lag;
                 self.lag_rate = rate;
                 // A failure of a rejected first attempt of this step does not count.

@@ -11,7 +11,7 @@ use crate::aero::linear::{
 use crate::aero::vlm::{VlmError, VlmSolution};
 use crate::aero::{
     AeroOptions, AeroStrips, FlightCondition, NodeAcceleration, NodeMotion, StripAero, StripError,
-    VlmOptions, VortexLattice,
+    TailDownwash, VlmOptions, VortexLattice,
 };
 use crate::model::ValidatedModel;
 use crate::structure::{
@@ -109,16 +109,22 @@ impl AeroelasticModel {
         if strips.is_empty() {
             return Err(AeroelasticError::NoLiftingSurface);
         }
+        let mut downwash = None;
         if vlm {
             let area = model.model().wing_planform().map_or(1.0, |p| p.area);
-            let solution = VortexLattice::from_model(model, &VlmOptions::default())
-                .and_then(|l| match cache {
-                    Some(c) => c.solve(l, area),
-                    None => l.solve(area),
-                })
-                .map_err(|e| AeroelasticError::Vlm(e.to_string()))?;
+            let vlm_error = |e: VlmError| AeroelasticError::Vlm(e.to_string());
+            let lattice = VortexLattice::from_model(model, &VlmOptions::default()).map_err(vlm_error)?;
+            let tail = lattice.tail_point();
+            let solution = match cache {
+                Some(c) => c.solve(lattice, area),
+                None => lattice.solve(area),
+            }
+            .map_err(vlm_error)?;
             let factors = strips.vlm_lift_slope_factors(&solution)?;
             strips.set_lift_slope_factors(&factors)?;
+            downwash = tail.and_then(|p| {
+                TailDownwash::new(&strips, solution.downwash_gradient(p), p)
+            });
         }
         let aero = StripAero::new(
             strips,
@@ -131,7 +137,8 @@ impl AeroelasticModel {
                 drag_coefficient: 0.0,
             },
             &[],
-        )?;
+        )?
+        .with_downwash(downwash);
         Ok(AeroelasticModel {
             structure,
             aero,
@@ -164,7 +171,8 @@ impl AeroelasticModel {
             flight,
             *self.aero.options(),
             controls,
-        )?;
+        )?
+        .with_downwash(self.aero.downwash().cloned());
         Ok(AeroelasticModel {
             aero,
             ..self.clone()

@@ -94,6 +94,9 @@ pub struct GustResponse {
     pub rigid_body: RigidBodyHistory,
     /// Elastic tip deflections of the lifting surfaces, from jig, body frame.
     pub tips: Vec<TipDeflectionHistory>,
+    /// The wing's downwash ε at the horizontal tail at each time [rad]; empty when the
+    /// aircraft has no wing–tail coupling.
+    pub tail_downwash: Vec<f64>,
     pub diagnostics: RunDiagnostics,
 }
 
@@ -224,6 +227,7 @@ pub fn gust_response(
     record(&mut histories, &state);
     let lin = &system.structure.linear;
     let mut motion = MotionRecorder::new(model, system, kinematics, &state);
+    let mut tail_downwash: Vec<f64> = forcing.tail_downwash(state.time).into_iter().collect();
     let steps = (options.duration / options.step).round() as usize;
     let (mut iterations, mut worst) = (0, 0.0_f64);
     for _ in 0..steps {
@@ -254,6 +258,7 @@ pub fn gust_response(
         times.push(state.time);
         record(&mut histories, &state);
         motion.record(lin, &state);
+        tail_downwash.extend(forcing.tail_downwash(state.time));
     }
     let peaks = histories.iter().map(|h| peaks_of(h, &times)).collect();
     Ok(GustResponse {
@@ -263,6 +268,7 @@ pub fn gust_response(
         peaks,
         rigid_body: motion.rigid_body,
         tips: motion.tips_deflection,
+        tail_downwash,
         diagnostics: RunDiagnostics {
             steps,
             newton_iterations: iterations,

@@ -317,7 +317,7 @@ pub fn run_analysis(
             assumptions: vec![
                 "thrust equals drag: surge is held and no drag is modelled on the strips",
                 "unsteady strip theory (Wagner/Küssner lags, apparent mass) with vortex-lattice 3D lift slopes; incompressible",
-                "wing downwash at the tail not applied to the tail strips",
+                "wing downwash at the tail: ε = (dε/dα)·ᾱ_w(t − l_t/V), dε/dα from the vortex lattice, on the tail strips as a flow angle (not in the stability analyses)",
                 "linear runs: the nonlinear model linearised about the jig at the trimmed attitude and HTP setting",
                 "Küssner lag states driven linearly by the gust velocity normal to the local relative wind",
             ],

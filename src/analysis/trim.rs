@@ -73,6 +73,10 @@ pub struct TrimReport {
     pub pitching_moment_about_cg: f64,
     /// Support reactions left by the solution [N] (x, y, z).
     pub residual_reactions: [f64; 3],
+    /// The wing's downwash ε at the horizontal tail [deg], when the model has one and the
+    /// vortex lattice gave its gradient.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tail_downwash_deg: Option<f64>,
     pub iterations: usize,
     pub assumption: &'static str,
 }
@@ -111,6 +115,8 @@ struct SteadyLoads {
     nodal: Vec<Vector6<f64>>,
     /// Largest |α_in| of the strips [rad].
     max_incidence: f64,
+    /// The wing's effective angle ᾱ_w that sets the downwash at the tail [rad].
+    wing_angle: Option<f64>,
 }
 
 /// Steady strip loads (lags in equilibrium) as nodal loads, with the lag states.
@@ -125,8 +131,29 @@ fn steady_loads(
         Kinematics::Linear => AeroKinematics::Linear,
         Kinematics::Nonlinear => AeroKinematics::Nonlinear,
     };
-    let gust = vec![Vector3::zeros(); system.aero.strips().len()];
+    let mut gust = vec![Vector3::zeros(); system.aero.strips().len()];
     let zeros = vec![0.0; system.aero.lag_state_count()];
+    let aero_error = |e: crate::aero::StripError| TrimError::Aero(e.to_string());
+    let steady_lags = |gust: &[Vector3<f64>]| {
+        let probe = AeroState {
+            nodes: &motions,
+            accelerations: None,
+            lag: &zeros,
+            gust,
+            controls,
+        };
+        system.aero.steady_lag_states(mode, &probe).map_err(aero_error)
+    };
+    let mut lag = steady_lags(&gust)?;
+    // The wing's steady downwash on the tail: the wing strips do not feel it, so the lags
+    // without it give the wing's angle, and the tail's lags are found again with it.
+    let mut wing_angle = None;
+    if let Some(d) = system.aero.downwash() {
+        let angle = d.steady_wing_angle(&lag);
+        d.add_velocities(angle, system.aero.flight(), &mut gust);
+        lag = steady_lags(&gust)?;
+        wing_angle = Some(angle);
+    }
     let probe = AeroState {
         nodes: &motions,
         accelerations: None,
@@ -134,14 +161,10 @@ fn steady_loads(
         gust: &gust,
         controls,
     };
-    let lag = system
-        .aero
-        .steady_lag_states(mode, &probe)
-        .map_err(|e| TrimError::Aero(e.to_string()))?;
     let loads = system
         .aero
         .evaluate(mode, &AeroState { lag: &lag, ..probe })
-        .map_err(|e| TrimError::Aero(e.to_string()))?;
+        .map_err(aero_error)?;
     let dead = loads
         .nodal
         .iter()
@@ -162,8 +185,14 @@ fn steady_loads(
         lag,
         nodal: loads.nodal,
         max_incidence,
+        wing_angle,
     })
 }
+
+/// A trim with the wing's downwash on the tail is converged once the wing angle ᾱ_w that sets
+/// it changes by less than this between iterations [rad] (ε to a few 1e-10 rad; the round-off
+/// of the angle of a very stiff aircraft's floor-limited state is about 1e-11).
+const WING_ANGLE_TOLERANCE: f64 = 1e-9;
 
 /// Re-linearisations of a linear trim at its own attitude before it is given up as not
 /// converging (each one moves the expansion point by a second-order amount).
@@ -311,13 +340,23 @@ fn trim_about(
     };
     let reference = Configuration::reference(lin);
     let mut worst = f64::INFINITY;
+    let mut last_wing_angle: Option<f64> = None;
     for it in 1..=options.max_iterations {
         let SteadyLoads {
             dead,
             lag,
             max_incidence,
+            wing_angle,
             ..
         } = steady_loads(system, &state, kinematics, &controls)?;
+        // The tangent leaves out the downwash's dependence on the wing, so the iterations also
+        // run until the wing angle that sets it has settled.
+        let downwash_settled = match (wing_angle, last_wing_angle) {
+            (None, _) => true,
+            (Some(a), Some(b)) => (a - b).abs() <= WING_ANGLE_TOLERANCE,
+            (Some(_), None) => false,
+        };
+        last_wing_angle = wing_angle;
         let mut case = system.gravity_at(load_factor);
         case.dead = dead;
         let (mut r, mut t, floor) = match kinematics {
@@ -365,7 +404,7 @@ fn trim_about(
             }
         }
         worst = r.iter().map(|x| x.abs()).fold(0.0, f64::max);
-        if worst <= (options.tolerance * force_scale).max(floor) {
+        if worst <= (options.tolerance * force_scale).max(floor) && downwash_settled {
             if max_incidence.to_degrees() > MAX_TRIM_INCIDENCE_DEG {
                 return Err(TrimError::BeyondAttachedFlow {
                     incidence_deg: max_incidence.to_degrees(),
@@ -476,8 +515,16 @@ fn finish(
         Kinematics::Nonlinear => log_map(&state.configuration.nodes[node].r).y,
         Kinematics::Linear => system.attitude() + state.rotations[support_block].y,
     };
+    let mut downwash = None;
     let (lift, moment) = match steady_loads(system, &state, kinematics, &controls) {
-        Ok(SteadyLoads { nodal, .. }) => {
+        Ok(SteadyLoads {
+            nodal, wing_angle, ..
+        }) => {
+            downwash = system
+                .aero
+                .downwash()
+                .zip(wing_angle)
+                .map(|(d, a)| (d.gradient * a).to_degrees());
             // Equilibrium is about the current geometry for nonlinear kinematics and about the
             // jig for linear kinematics (small-displacement theory).
             let positions: Vec<Vector3<f64>> = match kinematics {
@@ -527,6 +574,7 @@ fn finish(
             lift,
             pitching_moment_about_cg: moment,
             residual_reactions: reactions,
+            tail_downwash_deg: downwash,
             iterations,
             assumption: "thrust equals drag (surge held); no drag is modelled on the strips",
         },

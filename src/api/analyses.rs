@@ -224,7 +224,7 @@ pub struct HistoryQuery {
 }
 
 /// The series of `station` in one run's stored histories: a monitoring station's loads,
-/// `rigid_body`'s states, or a tip's deflection.
+/// `rigid_body`'s states, a tip's deflection, or `tail_downwash`'s ε.
 pub async fn station_histories(
     store: &Store,
     tenant: &str,

@@ -85,7 +85,7 @@ fn write(path: &Path, text: &str) -> Result<(), CliError> {
 }
 
 /// Columns: time, then per run the out-of-plane bending moment, torsion and shear of every
-/// station, the rigid-body states and the tip deflections.
+/// station, the rigid-body states, the tip deflections and the downwash at the tail.
 fn csv(histories: &[GustResponse]) -> String {
     let mut out = String::from("time_s");
     let mut columns: Vec<&[f64]> = Vec::new();
@@ -108,6 +108,10 @@ fn csv(histories: &[GustResponse]) -> String {
         for t in &h.tips {
             let _ = write!(out, ",{k}_{}_deflection_m", t.name);
             columns.push(&t.deflection);
+        }
+        if !h.tail_downwash.is_empty() {
+            let _ = write!(out, ",{k}_tail_downwash_rad");
+            columns.push(&h.tail_downwash);
         }
     }
     out.push('\n');

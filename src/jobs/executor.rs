@@ -160,7 +160,11 @@ pub const QUANTITIES: [&str; 4] = ["bending_moment", "in_plane_moment", "torsion
 /// Series group of the rigid-body states (`rigid_body/plunge`, …); tips store `tip/deflection`.
 pub const RIGID_BODY: &str = "rigid_body";
 
-/// A run's series: `time`, the station loads, the rigid-body states and the tip deflections.
+/// Series of the wing's downwash at the tail (`tail_downwash/epsilon`, rad).
+pub const TAIL_DOWNWASH: &str = "tail_downwash";
+
+/// A run's series: `time`, the station loads, the rigid-body states, the tip deflections and
+/// the downwash at the tail.
 fn histories(r: &GustResponse) -> SeriesSet {
     let mut set = SeriesSet::default();
     let mut push = |name: String, values: &[f64]| {
@@ -182,6 +186,9 @@ fn histories(r: &GustResponse) -> SeriesSet {
     }
     for t in &r.tips {
         push(format!("{}/deflection", t.name), &t.deflection);
+    }
+    if !r.tail_downwash.is_empty() {
+        push(format!("{TAIL_DOWNWASH}/epsilon"), &r.tail_downwash);
     }
     set
 }
