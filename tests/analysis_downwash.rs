@@ -93,8 +93,12 @@ fn trimmed_downwash_is_the_gradient_times_the_wing_angle() {
                 );
             }
         }
-        let plain = trim(&without_downwash(&system), kinematics, &TrimOptions::default())
-            .expect("trims without downwash");
+        let plain = trim(
+            &without_downwash(&system),
+            kinematics,
+            &TrimOptions::default(),
+        )
+        .expect("trims without downwash");
         let shift = (r.controls_deg[0].1 - plain.report.controls_deg[0].1).to_radians();
         let alpha_change = r.angle_of_attack_deg - plain.report.angle_of_attack_deg;
         println!(
@@ -129,7 +133,11 @@ fn gust_downwash_reaches_the_tail_one_wake_transit_later() {
         .strips()
         .iter()
         .filter(|s| s.kind == ComponentKind::Wing)
-        .map(|s| s.leading_edge.x.min(s.point(flexloads::aero::ChordPoint::LeadingEdge).x))
+        .map(|s| {
+            s.leading_edge
+                .x
+                .min(s.point(flexloads::aero::ChordPoint::LeadingEdge).x)
+        })
         .fold(f64::INFINITY, f64::min);
     let airspeed = flight.airspeed;
     let t_wing = (wing_le - front) / airspeed;
@@ -170,7 +178,10 @@ fn gust_downwash_reaches_the_tail_one_wake_transit_later() {
             peak.to_degrees()
         );
         assert!(tau > 0.05 && tau < 0.2, "wake transit {tau} s");
-        assert!(quiet <= 1e-12, "ε changed by {quiet} before the wake arrived");
+        assert!(
+            quiet <= 1e-12,
+            "ε changed by {quiet} before the wake arrived"
+        );
         assert!(
             (peak - eps0).to_degrees() > 0.2 && peak_time > t_wing + tau,
             "the up gust raises the downwash after t_wing + τ"
@@ -186,6 +197,8 @@ fn gust_downwash_reaches_the_tail_one_wake_transit_later() {
         .zip(&histories[1])
         .map(|(l, n)| ((l - histories[0][0]) - (n - histories[1][0])).abs())
         .fold(0.0, f64::max);
-    println!("linear and nonlinear ε increments differ by at most {apart:.2e} of {increment:.2e} rad");
+    println!(
+        "linear and nonlinear ε increments differ by at most {apart:.2e} of {increment:.2e} rad"
+    );
     assert!(apart < 0.05 * increment, "{apart} vs {increment}");
 }

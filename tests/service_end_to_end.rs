@@ -156,7 +156,9 @@ fn end_to_end(database_url: &str) {
         "1-g tip up"
     );
     // The wing's downwash at the tail: positive (the wing lifts) from the trimmed value on.
-    let dw = api.ok(&format!("/v1/runs/{run_id}/histories?station=tail_downwash"));
+    let dw = api.ok(&format!(
+        "/v1/runs/{run_id}/histories?station=tail_downwash"
+    ));
     let epsilon = dw["epsilon"].as_array().expect("tail downwash");
     assert_eq!(epsilon.len(), bm.len());
     assert!(

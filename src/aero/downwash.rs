@@ -49,7 +49,8 @@ impl TailDownwash {
             .filter(|&k| all[k].kind == ComponentKind::HorizontalTail)
             .collect();
         let total: f64 = wing.iter().map(|&k| slope_area(k)).sum();
-        if wing.is_empty() || tail.is_empty() || !(total > 0.0) || !gradient.is_finite() {
+        let positive = total.is_finite() && total > 0.0;
+        if wing.is_empty() || tail.is_empty() || !positive || !gradient.is_finite() {
             return None;
         }
         let wing_centre = wing

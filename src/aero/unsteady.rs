@@ -31,8 +31,8 @@
 
 use nalgebra::{Vector3, Vector6};
 
-use super::gust::GustEncounter;
 use super::downwash::TailDownwash;
+use super::gust::GustEncounter;
 use super::linear::LinearAero;
 use super::motion::{NodeAcceleration, NodeMotion, StripKinematics, kinematics, transfer};
 use super::strips::{AeroStrip, AeroStrips, ChordPoint, StripError, check_len};

@@ -7,8 +7,8 @@ use nalgebra::{Matrix6, Vector3};
 use super::aeroelastic::AeroelasticModel;
 use crate::aero::linear::{COL_LAG, ROW_LOADS};
 use crate::aero::{
-    AeroState, GustEncounter, KUSSNER, Kinematics as AeroKinematics, NodeMotion, StripError, WAGNER,
-    WingAngleHistory,
+    AeroState, GustEncounter, KUSSNER, Kinematics as AeroKinematics, NodeMotion, StripError,
+    WAGNER, WingAngleHistory,
 };
 use crate::structure::{
     DynamicState, ExternalLoads, Forcing, IterationCoefficients, Kinematics, NodalLoad,
@@ -36,9 +36,9 @@ pub struct AeroForcing<'a> {
     step: f64,
     /// Set when an evaluation failed (reported by the caller instead of a NaN).
     pub failure: Option<StripError>,
-    /// The state of the last evaluation and its lag states: a step is accepted at the iterate
+    /// The time and strip step of the last evaluation: a step converged at the iterate
     /// evaluated last, so `accept` need not evaluate the strips again.
-    last: Option<(DynamicState, StripStep)>,
+    last: Option<(f64, StripStep)>,
     /// The last aero tangent and its (h, β′, γ′) bits.
     tangent_cache: Option<([u64; 3], NodeBlocks)>,
     /// The wing's effective angle at the accepted instants (the delayed downwash at the tail),
@@ -271,7 +271,7 @@ impl Forcing for AeroForcing<'_> {
         self.last = evaluated
             .as_ref()
             .ok()
-            .map(|step| (state.clone(), step.clone()));
+            .map(|step| (state.time, step.clone()));
         match evaluated {
             Ok(StripStep { nodal, .. }) => {
                 case.dead = nodal
@@ -321,9 +321,9 @@ impl Forcing for AeroForcing<'_> {
         self.kinematics == Kinematics::Linear
     }
 
-    fn accept(&mut self, state: &DynamicState) {
+    fn accept(&mut self, state: &DynamicState, evaluated: bool) {
         let evaluated = match self.last.take() {
-            Some((last, step)) if same_state(&last, state) => {
+            Some((time, step)) if evaluated && time == state.time => {
                 Ok((step.lag, step.rate, step.targets))
             }
             // An exact linear correction accepted unevaluated: its loads are not needed.
@@ -347,13 +347,4 @@ impl Forcing for AeroForcing<'_> {
             Err(e) => self.failure = Some(e),
         }
     }
-}
-
-/// Whether two states are the same instant and motion (exact comparison).
-fn same_state(a: &DynamicState, b: &DynamicState) -> bool {
-    a.time == b.time
-        && a.velocity == b.velocity
-        && a.acceleration == b.acceleration
-        && a.rotations == b.rotations
-        && a.configuration == b.configuration
 }

@@ -113,7 +113,8 @@ impl AeroelasticModel {
         if vlm {
             let area = model.model().wing_planform().map_or(1.0, |p| p.area);
             let vlm_error = |e: VlmError| AeroelasticError::Vlm(e.to_string());
-            let lattice = VortexLattice::from_model(model, &VlmOptions::default()).map_err(vlm_error)?;
+            let lattice =
+                VortexLattice::from_model(model, &VlmOptions::default()).map_err(vlm_error)?;
             let tail = lattice.tail_point();
             let solution = match cache {
                 Some(c) => c.solve(lattice, area),
@@ -122,9 +123,8 @@ impl AeroelasticModel {
             .map_err(vlm_error)?;
             let factors = strips.vlm_lift_slope_factors(&solution)?;
             strips.set_lift_slope_factors(&factors)?;
-            downwash = tail.and_then(|p| {
-                TailDownwash::new(&strips, solution.downwash_gradient(p), p)
-            });
+            downwash =
+                tail.and_then(|p| TailDownwash::new(&strips, solution.downwash_gradient(p), p));
         }
         let aero = StripAero::new(
             strips,

@@ -142,7 +142,10 @@ fn steady_loads(
             gust,
             controls,
         };
-        system.aero.steady_lag_states(mode, &probe).map_err(aero_error)
+        system
+            .aero
+            .steady_lag_states(mode, &probe)
+            .map_err(aero_error)
     };
     let mut lag = steady_lags(&gust)?;
     // The wing's steady downwash on the tail: the wing strips do not feel it, so the lags

@@ -449,7 +449,7 @@ impl<'a> TransientSolver<'a> {
             if norm <= (o.force_tolerance * scale).max(floor)
                 && dn <= o.displacement_tolerance * (1.0 + tn)
             {
-                forcing.accept(&next);
+                forcing.accept(&next, true);
                 self.carried.borrow_mut().set(&next, None);
                 self.factor_age.set(self.factor_age.get() + 1);
                 let report = StepReport {
@@ -464,7 +464,7 @@ impl<'a> TransientSolver<'a> {
             }
             if exact_correction && it == 1 {
                 self.kinematic_update(state, &theta, &mut next);
-                forcing.accept(&next);
+                forcing.accept(&next, false);
                 let images = carry.zip(c_delta).map(|((images, c_theta, _), c_delta)| {
                     let c_theta: Vec<f64> =
                         c_theta.iter().zip(&c_delta).map(|(a, b)| a + b).collect();

@@ -148,7 +148,9 @@ pub trait Forcing {
         state: &DynamicState,
         c: IterationCoefficients,
     ) -> ExternalLoads;
-    fn accept(&mut self, _state: &DynamicState) {}
+    /// The step ends at `state`; `evaluated` tells whether it is the state of the last
+    /// [`Forcing::loads`] call (a converged iterate) or a correction accepted unevaluated.
+    fn accept(&mut self, _state: &DynamicState, _evaluated: bool) {}
     /// Whether the loads are affine in the motion (positions, rotations, velocities and
     /// accelerations) with the load tangent as their exact derivative. With linear kinematics the
     /// residual is then affine in Θ with the iteration matrix as its Jacobian, so one Newton
