@@ -54,3 +54,46 @@ fn w4_time_step_and_mesh_convergence() {
         );
     }
 }
+
+/// The run's own step check (`flexloads run --step-check`) applies W4's criterion over the
+/// paper's 1.571 s: the paper gust at 2.5 ms passes (every station's peaks within 0.04 %), and at
+/// 20 ms — about eight steps per half period of the 3 Hz wing bending — the peaks move by more
+/// than 0.1 % and it says so.
+#[test]
+fn step_check_reports_the_w4_criterion() {
+    use flexloads::analysis::{AnalysisRequest, run_analysis, step_convergence};
+    let model = gbj(2).validate().expect("GBJ");
+    let request = |step: f64| -> AnalysisRequest {
+        serde_json::from_value(serde_json::json!({
+            "schema": "flexloads/analysis/1",
+            "model": model.model(),
+            "flight": { "density": 1.225, "airspeed": 140.0 },
+            "gust": { "u_ds": 24.05, "gradient": 15.24, "front_x": -10.0 },
+            "kinematics": "both",
+            "options": { "step": step, "duration": 1.5714 }
+        }))
+        .expect("request")
+    };
+    for (step, converged) in [(0.0025, true), (0.02, false)] {
+        let r = request(step);
+        let (result, _) = run_analysis(&r, &model).expect("analysis");
+        let check = step_convergence(&r, &model, &result).expect("step check");
+        let root = &check.runs[1].stations[0];
+        println!(
+            "step {step}: worst peak change {:.3e}; nonlinear wing root max {:.6e} → {:.6e}; Δ max {:.1} → {:.1}",
+            check.worst_change,
+            result.runs[1].stations[0].max,
+            root.max_half_step,
+            result.nonlinear_increment[0].max,
+            check.nonlinear_increment_half_step[0].max
+        );
+        assert_eq!(check.half_step, 0.5 * step);
+        assert_eq!(check.runs.len(), 2);
+        assert_eq!(check.converged, converged, "step {step}");
+        assert_eq!(check.converged, check.worst_change < 1e-3);
+        assert_eq!(
+            check.nonlinear_increment_half_step.len(),
+            result.nonlinear_increment.len()
+        );
+    }
+}

@@ -8,6 +8,7 @@ mod flutter;
 mod gust_response;
 mod model_summary;
 mod request;
+mod step_check;
 mod trim;
 
 pub use aeroelastic::{
@@ -32,5 +33,9 @@ pub use request::{
     ANALYSIS_SCHEMA, AnalysisError, AnalysisOptions, AnalysisRequest, AnalysisResult, FlightSpec,
     GustAxis, GustSense, GustSpec, Increment, KinematicsChoice, ModelSource, RunResult,
     StationResult, TipResult, run_analysis,
+};
+pub use step_check::{
+    NEGLIGIBLE_LOAD, RunStepChange, STEP_TOLERANCE, StationStepChange, StepConvergence,
+    step_convergence,
 };
 pub use trim::{TrimError, TrimOptions, TrimReport, TrimState, trim};

@@ -6,7 +6,9 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::Args;
-use flexloads::analysis::{AnalysisRequest, GustResponse, ModelSource, run_analysis};
+use flexloads::analysis::{
+    AnalysisRequest, GustResponse, ModelSource, run_analysis, step_convergence,
+};
 use flexloads::model::{StickModel, parse_and_validate};
 
 use super::plot::{LineChart, Series, Style};
@@ -25,6 +27,10 @@ pub struct RunArgs {
     /// Station plotted by --plot.
     #[arg(long, default_value = "wing_root_right")]
     station: String,
+    /// Also run at half the time step and report how every peak and Δ move
+    /// (`step_convergence`; converged when no peak moves by 0.1 %, VALIDATION W4).
+    #[arg(long)]
+    step_check: bool,
 }
 
 pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
@@ -61,7 +67,17 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
             return Ok(ExitCode::from(3));
         }
     };
-    println!("{}", serde_json::to_string_pretty(&result)?);
+    let mut out = serde_json::to_value(&result)?;
+    if args.step_check {
+        match step_convergence(&request, &model, &result) {
+            Ok(check) => out["step_convergence"] = serde_json::to_value(&check)?,
+            Err(e) => {
+                eprintln!("step check (half step) failed: {e}");
+                return Ok(ExitCode::from(3));
+            }
+        }
+    }
+    println!("{}", serde_json::to_string_pretty(&out)?);
     if let Some(path) = &args.csv {
         write(path, &csv(&histories))?;
     }
