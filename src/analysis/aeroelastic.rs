@@ -2,6 +2,8 @@
 //! lattice), modal damping and a flight condition, with the jig aero tangent and the node motions
 //! the forcing of a gust run ([`AeroForcing`]) couples into the time integration (DESIGN §7).
 
+use std::sync::Arc;
+
 use nalgebra::{Matrix6, Vector3};
 
 use crate::aero::linear::{
@@ -59,12 +61,14 @@ pub enum AeroelasticError {
     NoLiftingSurface,
 }
 
-/// Structure + aerodynamics + damping of one model at one flight point.
+/// Structure + aerodynamics + damping of one model at one flight point. The structure and the
+/// damping are shared (`Arc`): a re-expansion of the strips ([`AeroelasticModel::linearised_at`])
+/// copies only the aerodynamics.
 #[derive(Debug, Clone)]
 pub struct AeroelasticModel {
-    pub structure: NonlinearStructure,
+    pub structure: Arc<NonlinearStructure>,
     pub aero: StripAero,
-    pub damping: ModalDamping,
+    pub damping: Arc<ModalDamping>,
     pub flight: FlightPoint,
     /// Whether strip lift slopes carry the vortex-lattice 3D correction.
     pub vlm_corrected: bool,
@@ -140,9 +144,9 @@ impl AeroelasticModel {
         )?
         .with_downwash(downwash);
         Ok(AeroelasticModel {
-            structure,
+            structure: Arc::new(structure),
             aero,
-            damping,
+            damping: Arc::new(damping),
             flight,
             vlm_corrected: vlm,
         })

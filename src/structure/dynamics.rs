@@ -83,6 +83,8 @@ pub struct TransientSolver<'a> {
     carried: std::cell::RefCell<CarriedDamping>,
     damping: Option<&'a ModalDamping>,
     bodies: Vec<NodeBody>,
+    /// Linear kinematics: the constant 6×6 mass block of every independent node.
+    linear_masses: Vec<Matrix6<f64>>,
     options: TransientOptions,
 }
 
@@ -92,6 +94,8 @@ impl<'a> TransientSolver<'a> {
         damping: Option<&'a ModalDamping>,
         options: TransientOptions,
     ) -> Self {
+        let bodies = structure.linear.independent_bodies();
+        let linear_masses = bodies.iter().map(reference_block_mass).collect();
         TransientSolver {
             structure,
             reference: Configuration::reference(&structure.linear),
@@ -101,7 +105,8 @@ impl<'a> TransientSolver<'a> {
             steps_taken: std::cell::Cell::new(0),
             carried: std::cell::RefCell::new(CarriedDamping::default()),
             damping,
-            bodies: structure.linear.independent_bodies(),
+            bodies,
+            linear_masses,
             options,
         }
     }
@@ -156,21 +161,6 @@ impl<'a> TransientSolver<'a> {
         state
     }
 
-    /// Mass matrix of a block relating spatial inertia forces to [u̇̇; Ω̇].
-    fn block_mass(&self, b: usize, body: &NodeBody, state: &DynamicState) -> Matrix6<f64> {
-        let mut m = Matrix6::zeros();
-        let r = self.node_rotation(b, state);
-        let s0 = body.first_moment.cross_matrix();
-        m.fixed_view_mut::<3, 3>(0, 0)
-            .copy_from(&(Matrix3::identity() * body.mass));
-        m.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-r * s0));
-        m.fixed_view_mut::<3, 3>(3, 0)
-            .copy_from(&(r * s0 * r.transpose()));
-        m.fixed_view_mut::<3, 3>(3, 3)
-            .copy_from(&(r * body.inertia));
-        m
-    }
-
     /// Residual r = f_int − f_ext + f_inertia + f_damping, and tangent values when
     /// `coefficients` = (β′, γ′, Λ per block) are given; `damping_force` is f_damping when
     /// already known (carried through a linear step).
@@ -214,7 +204,7 @@ impl<'a> TransientSolver<'a> {
             let vel = Vector6::from_column_slice(&state.velocity[6 * b..6 * b + 6]);
             let (f, k) = match self.options.kinematics {
                 Kinematics::Linear => {
-                    let m = self.block_mass(b, body, state);
+                    let m = &self.linear_masses[b];
                     (m * acc, coefficients.map(|(bp, _, _)| m * bp))
                 }
                 Kinematics::Nonlinear => {
@@ -574,6 +564,19 @@ impl<'a> TransientSolver<'a> {
             Kinematics::Linear => Matrix3::identity(),
         }
     }
+}
+
+/// The mass block of a node body at the reference orientation, relating the inertia forces to
+/// [ü; Ω̇]: [m·I, −[s]×; [s]×, J] with s the first moment and J the inertia about the node.
+fn reference_block_mass(body: &NodeBody) -> Matrix6<f64> {
+    let mut m = Matrix6::zeros();
+    let s0 = body.first_moment.cross_matrix();
+    m.fixed_view_mut::<3, 3>(0, 0)
+        .copy_from(&(Matrix3::identity() * body.mass));
+    m.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-s0));
+    m.fixed_view_mut::<3, 3>(3, 0).copy_from(&s0);
+    m.fixed_view_mut::<3, 3>(3, 3).copy_from(&body.inertia);
+    m
 }
 
 #[path = "dynamics_energy.rs"]
