@@ -298,3 +298,43 @@ fn tip_deflection_and_rigid_body_motion_follow_the_gust() {
     }
     assert!(((one_g[1] - one_g[0]) / one_g[0]).abs() < 5e-3, "{one_g:?}");
 }
+
+/// The HTP hangs on the fin by a rigid link (a slave node at its root). In a linear run the slave
+/// follows its master by the linear link u_s = u_m + θ_m × r, as in the trim: the HTP root load
+/// keeps its 1-g value until the gust arrives, and its gust peaks are the nonlinear run's to the
+/// small geometric nonlinearity of a 0.1 m tail deflection. (Placing slaves with the masters'
+/// reference rotation matrices instead once made the linear HTP root moment jump by 25 kN·m at
+/// the first step and reach 5× the nonlinear minimum.)
+#[test]
+fn linear_slaves_follow_their_masters_to_first_order() {
+    let s = setup();
+    let [l, n] = [0, 1].map(|k| run(&s, k, 24.05, GustSign::Up, 0.8));
+    let (hl, hn) = (history(&l, "htp_root_right"), history(&n, "htp_root_right"));
+    let quiet = l
+        .times
+        .iter()
+        .zip(hl)
+        .filter(|(t, _)| **t < 0.15)
+        .map(|(_, m)| (m - hl[0]).abs())
+        .fold(0.0, f64::max);
+    let extremes = |h: &[f64]| {
+        (
+            h.iter().copied().fold(f64::MIN, f64::max),
+            h.iter().copied().fold(f64::MAX, f64::min),
+        )
+    };
+    let ((lmax, lmin), (nmax, nmin)) = (extremes(hl), extremes(hn));
+    println!(
+        "HTP root: 1-g {:.0} N·m, drift before the gust {quiet:.2e}; max L {lmax:.0} NL {nmax:.0}, min L {lmin:.0} NL {nmin:.0}",
+        hl[0]
+    );
+    assert!(
+        quiet < 1e-6 * hl[0].abs(),
+        "the linear HTP root load moved by {quiet} N·m at rest"
+    );
+    let scale = lmax.abs().max(lmin.abs());
+    assert!(
+        (lmax - nmax).abs() < 0.05 * scale && (lmin - nmin).abs() < 0.05 * scale,
+        "linear {lmax}/{lmin} against nonlinear {nmax}/{nmin}"
+    );
+}

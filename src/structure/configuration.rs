@@ -55,6 +55,20 @@ impl Configuration {
         }
     }
 
+    /// Places every slave node on its master to first order (linear kinematics: the masters'
+    /// rotation matrices stay at the reference and their small rotations θ are additive):
+    /// x_s = X_s + u_m + θ_m × (X_s − X_m), the rigid link u_s = u_m − [r]×θ_m of `DofMap`.
+    pub fn follow_masters_linear(&mut self, s: &LinearStructure, rotations: &[Vector3<f64>]) {
+        for (i, d) in s.dofs.nodes.iter().enumerate() {
+            if let NodeDofs::Slave { first, .. } = d {
+                let m = s.dofs.owners[first / 6];
+                let offset = s.positions[i] - s.positions[m];
+                let u = self.nodes[m].x - s.positions[m];
+                self.nodes[i].x = s.positions[i] + u + rotations[first / 6].cross(&offset);
+            }
+        }
+    }
+
     /// Current rigid-link transformation of a slave (δu_s = δu_m − [r]×δw_m, δw_s = δw_m) with
     /// r its current offset from the master, or the identity for an independent node.
     pub fn link(

@@ -486,7 +486,16 @@ impl<'a> TransientSolver<'a> {
                 Kinematics::Linear => next.rotations[b] = state.rotations[b] + th,
             }
         }
-        next.configuration.follow_masters(s);
+        self.place_slaves(next);
+    }
+
+    /// Slaves on their masters: rigidly (nonlinear) or by the linear link (linear kinematics).
+    fn place_slaves(&self, next: &mut DynamicState) {
+        let s = &self.structure.linear;
+        match self.options.kinematics {
+            Kinematics::Nonlinear => next.configuration.follow_masters(s),
+            Kinematics::Linear => next.configuration.follow_masters_linear(s, &next.rotations),
+        }
     }
 
     /// Applies a Newton correction (spatial spins for nonlinear rotations) and recomputes Θ.
@@ -517,7 +526,7 @@ impl<'a> TransientSolver<'a> {
             };
             theta[6 * b..6 * b + 6].copy_from_slice(&[u.x, u.y, u.z, th.x, th.y, th.z]);
         }
-        next.configuration.follow_masters(s);
+        self.place_slaves(next);
     }
 
     /// ∂Θ_Ω/∂δw = T_s⁻¹(Θ_Ω)·R_nᵀ per block (identity for linear kinematics).
