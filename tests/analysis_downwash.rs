@@ -6,25 +6,10 @@ mod common;
 
 use flexloads::aero::{GustDirection, GustEncounter, GustProfile, GustSign};
 use flexloads::analysis::{AeroelasticModel, GustRunOptions, TrimOptions, gust_response, trim};
-use flexloads::model::{ComponentKind, ValidatedModel};
+use flexloads::model::ComponentKind;
 use flexloads::reference::gbj;
 use flexloads::structure::Kinematics;
 use nalgebra::Vector3;
-
-/// GBJ with every beam `factor` times stiffer (EA, GJ, EI₁, EI₂), masses unchanged.
-fn stiffened_gbj(factor: f64) -> ValidatedModel {
-    let mut m = gbj(1);
-    for c in &mut m.components {
-        for e in &mut c.elements {
-            let s = &mut e.section;
-            s.ea *= factor;
-            s.gj *= factor;
-            s.ei1 *= factor;
-            s.ei2 *= factor;
-        }
-    }
-    m.validate().expect("stiffened GBJ")
-}
 
 /// The same aircraft without the wing–tail coupling.
 fn without_downwash(system: &AeroelasticModel) -> AeroelasticModel {
@@ -57,7 +42,7 @@ fn rigid_wing_angle(system: &AeroelasticModel, alpha: f64) -> f64 {
 /// make the same lift at the same wing lift.
 #[test]
 fn trimmed_downwash_is_the_gradient_times_the_wing_angle() {
-    let v = stiffened_gbj(1000.0);
+    let v = common::stiffened_gbj(1000.0);
     let system = common::gbj_aeroelastic(&v, 1.0);
     let d = system.aero.downwash().expect("GBJ has a wing and an HTP");
     assert!(

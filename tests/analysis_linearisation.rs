@@ -9,24 +9,9 @@ use flexloads::analysis::{TrimOptions, TrimState, trim};
 use flexloads::reference::gbj;
 use flexloads::structure::Kinematics;
 
-/// GBJ with every beam `factor` times stiffer (EA, GJ, EI₁, EI₂), masses unchanged.
-fn stiffened_gbj(factor: f64) -> flexloads::model::ValidatedModel {
-    let mut m = gbj(1);
-    for c in &mut m.components {
-        for e in &mut c.elements {
-            let s = &mut e.section;
-            s.ea *= factor;
-            s.gj *= factor;
-            s.ei1 *= factor;
-            s.ei2 *= factor;
-        }
-    }
-    m.validate().expect("stiffened GBJ")
-}
-
 fn root_one_g(system: &flexloads::analysis::AeroelasticModel, t: &TrimState) -> f64 {
     use flexloads::analysis::station_loads;
-    let v = stiffened_gbj(1.0);
+    let v = common::stiffened_gbj(1.0);
     let station = v
         .topology()
         .stations
@@ -47,7 +32,7 @@ fn root_one_g(system: &flexloads::analysis::AeroelasticModel, t: &TrimState) -> 
 /// differences are the geometric nonlinearity of sub-millimetre deflections (≪ 1e-4).
 #[test]
 fn rigid_aircraft_has_no_nonlinear_increment_in_trim() {
-    let v = stiffened_gbj(1000.0);
+    let v = common::stiffened_gbj(1000.0);
     let system = common::gbj_aeroelastic(&v, 1.0);
     let [l, n] = [Kinematics::Linear, Kinematics::Nonlinear]
         .map(|k| trim(&system, k, &TrimOptions::default()).expect("trims"));

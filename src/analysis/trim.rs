@@ -345,13 +345,8 @@ fn trim_about(
     let mut worst = f64::INFINITY;
     let mut last_wing_angle: Option<f64> = None;
     for it in 1..=options.max_iterations {
-        let SteadyLoads {
-            dead,
-            lag,
-            max_incidence,
-            wing_angle,
-            ..
-        } = steady_loads(system, &state, kinematics, &controls)?;
+        let mut steady = steady_loads(system, &state, kinematics, &controls)?;
+        let (max_incidence, wing_angle) = (steady.max_incidence, steady.wing_angle);
         // The tangent leaves out the downwash's dependence on the wing, so the iterations also
         // run until the wing angle that sets it has settled.
         let downwash_settled = match (wing_angle, last_wing_angle) {
@@ -361,7 +356,7 @@ fn trim_about(
         };
         last_wing_angle = wing_angle;
         let mut case = system.gravity_at(load_factor);
-        case.dead = dead;
+        case.dead = std::mem::take(&mut steady.dead);
         let (mut r, mut t, floor) = match kinematics {
             Kinematics::Nonlinear => {
                 let l = s.linearise(&state.configuration, &case, 1.0, true);
@@ -420,7 +415,7 @@ fn trim_about(
                 kinematics,
                 state,
                 controls,
-                lag,
+                steady,
                 weight,
                 reactions,
                 it,
@@ -489,13 +484,10 @@ fn apply(s: &NonlinearStructure, state: &mut DynamicState, dq: &[f64], kinematic
                     Vector3::new(dq[6 * b], dq[6 * b + 1], dq[6 * b + 2]);
                 state.rotations[b] += Vector3::new(dq[6 * b + 3], dq[6 * b + 4], dq[6 * b + 5]);
             }
-            // Slaves follow at the reference offsets (small rotations).
-            let reference = Configuration::reference(&s.linear);
-            for i in 0..state.configuration.nodes.len() {
-                let d = s.linear.dofs.node_displacement(i, &linear_q(s, state));
-                state.configuration.nodes[i].x =
-                    reference.nodes[i].x + Vector3::new(d[0], d[1], d[2]);
-            }
+            // Slaves follow by the linear link, as in the gust run.
+            state
+                .configuration
+                .follow_masters_linear(&s.linear, &state.rotations);
         }
     }
 }
@@ -506,7 +498,7 @@ fn finish(
     kinematics: Kinematics,
     state: DynamicState,
     controls: Vec<f64>,
-    lag: Vec<f64>,
+    steady: SteadyLoads,
     weight: f64,
     reactions: [f64; 3],
     iterations: usize,
@@ -518,50 +510,48 @@ fn finish(
         Kinematics::Nonlinear => log_map(&state.configuration.nodes[node].r).y,
         Kinematics::Linear => system.attitude() + state.rotations[support_block].y,
     };
-    let mut downwash = None;
-    let (lift, moment) = match steady_loads(system, &state, kinematics, &controls) {
-        Ok(SteadyLoads {
-            nodal, wing_angle, ..
-        }) => {
-            downwash = system
-                .aero
-                .downwash()
-                .zip(wing_angle)
-                .map(|(d, a)| (d.gradient * a).to_degrees());
-            // Equilibrium is about the current geometry for nonlinear kinematics and about the
-            // jig for linear kinematics (small-displacement theory).
-            let positions: Vec<Vector3<f64>> = match kinematics {
-                Kinematics::Nonlinear => state.configuration.nodes.iter().map(|n| n.x).collect(),
-                Kinematics::Linear => lin.positions.clone(),
+    let SteadyLoads {
+        lag,
+        nodal,
+        wing_angle,
+        ..
+    } = steady;
+    let downwash = system
+        .aero
+        .downwash()
+        .zip(wing_angle)
+        .map(|(d, a)| (d.gradient * a).to_degrees());
+    // The loads of the converged iterate: equilibrium is about the current geometry for
+    // nonlinear kinematics and about the jig for linear kinematics (small-displacement theory).
+    let (lift, moment) = {
+        let positions: Vec<Vector3<f64>> = match kinematics {
+            Kinematics::Nonlinear => state.configuration.nodes.iter().map(|n| n.x).collect(),
+            Kinematics::Linear => lin.positions.clone(),
+        };
+        let mut mass = 0.0;
+        let mut first = Vector3::zeros();
+        for (i, b) in lin.bodies.iter().enumerate() {
+            let c = match kinematics {
+                Kinematics::Nonlinear => state.configuration.nodes[i].r * b.first_moment,
+                Kinematics::Linear => b.first_moment,
             };
-            let mut mass = 0.0;
-            let mut first = Vector3::zeros();
-            for (i, b) in lin.bodies.iter().enumerate() {
-                let c = match kinematics {
-                    Kinematics::Nonlinear => state.configuration.nodes[i].r * b.first_moment,
-                    Kinematics::Linear => b.first_moment,
-                };
-                mass += b.mass;
-                first += positions[i] * b.mass + c;
-            }
-            let cg = first / mass;
-            let vertical = system.vertical();
-            let lift: f64 = nodal
-                .iter()
-                .map(|f| vertical.dot(&Vector3::new(f[0], f[1], f[2])))
-                .sum();
-            let moment: f64 = nodal
-                .iter()
-                .zip(&positions)
-                .map(|(f, x)| {
-                    ((x - cg).cross(&Vector3::new(f[0], f[1], f[2]))
-                        + Vector3::new(f[3], f[4], f[5]))
-                    .y
-                })
-                .sum();
-            (lift, moment)
+            mass += b.mass;
+            first += positions[i] * b.mass + c;
         }
-        Err(_) => (f64::NAN, f64::NAN),
+        let cg = first / mass;
+        let vertical = system.vertical();
+        let lift: f64 = nodal
+            .iter()
+            .map(|f| vertical.dot(&Vector3::new(f[0], f[1], f[2])))
+            .sum();
+        let moment: f64 = nodal
+            .iter()
+            .zip(&positions)
+            .map(|(f, x)| {
+                ((x - cg).cross(&Vector3::new(f[0], f[1], f[2])) + Vector3::new(f[3], f[4], f[5])).y
+            })
+            .sum();
+        (lift, moment)
     };
     let names = system.aero.strips().controls();
     TrimState {

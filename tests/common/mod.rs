@@ -122,3 +122,18 @@ pub fn gbj_aeroelastic(
     flexloads::analysis::AeroelasticModel::new(model, gbj_flight(load_factor), 0.02, true)
         .expect("aeroelastic model")
 }
+
+/// GBJ with every beam `factor` times stiffer (EA, GJ, EI₁, EI₂), masses unchanged.
+pub fn stiffened_gbj(factor: f64) -> ValidatedModel {
+    let mut m = flexloads::reference::gbj(1);
+    for c in &mut m.components {
+        for e in &mut c.elements {
+            let s = &mut e.section;
+            s.ea *= factor;
+            s.gj *= factor;
+            s.ei1 *= factor;
+            s.ei2 *= factor;
+        }
+    }
+    m.validate().expect("stiffened GBJ")
+}
