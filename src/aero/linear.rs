@@ -220,7 +220,8 @@ impl LinearAero {
         let jig = strips.jig_positions();
         for (k, (b, s)) in self.blocks.iter().zip(strips.strips()).enumerate() {
             let y = block_inputs(b, s, k, jig, state);
-            let o = b.reference + b.matrix * y;
+            let mut o = b.reference;
+            o.gemv(1.0, &b.matrix, &y, 1.0);
             for (j, &node) in b.nodes.iter().enumerate() {
                 out.nodal[node] += o.fixed_rows::<6>(ROW_LOADS + 6 * j);
             }
@@ -251,14 +252,16 @@ impl LinearAero {
             .enumerate()
             .map(|(k, ((b, c), s))| {
                 let y = block_inputs(b, s, k, jig, state);
-                let o = c.targets_reference + c.targets * y;
+                let mut o = c.targets_reference;
+                o.gemv(1.0, &c.targets, &y, 1.0);
                 [o[0], o[1]]
             })
             .collect()
     }
 
     /// The nodal loads and the lag targets [α_in, α_g] of [`LinearAero::evaluate`] alone, from
-    /// the compact rows (the same products, so the same numbers).
+    /// the compact rows (the same products, so the same numbers; `gemv` in place, as a
+    /// product of the by-value blocks would copy them first).
     pub(crate) fn loads_and_targets(
         &self,
         strips: &AeroStrips,
@@ -270,11 +273,13 @@ impl LinearAero {
         let parts = self.blocks.iter().zip(&self.compact).zip(strips.strips());
         for (k, ((b, c), s)) in parts.enumerate() {
             let y = block_inputs(b, s, k, jig, state);
-            let o = c.loads_reference + c.loads * y;
+            let mut o = c.loads_reference;
+            o.gemv(1.0, &c.loads, &y, 1.0);
             for (j, &node) in b.nodes.iter().enumerate() {
                 nodal[node] += o.fixed_rows::<6>(6 * j);
             }
-            let t = c.targets_reference + c.targets * y;
+            let mut t = c.targets_reference;
+            t.gemv(1.0, &c.targets, &y, 1.0);
             targets.push([t[0], t[1]]);
         }
         (nodal, targets)

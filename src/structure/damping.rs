@@ -11,7 +11,9 @@ use faer::Mat;
 use nalgebra::{Matrix6, Vector3, Vector6};
 
 use super::assembly::LinearStructure;
+use super::mirror_subspace::SymmetricSubspace;
 use super::modes::NormalModes;
+use super::symmetry::MirrorMap;
 
 /// Eigenvalues of a node's mass block below this fraction of its largest are massless.
 const MASSLESS_FRACTION: f64 = 1e-13;
@@ -115,9 +117,21 @@ pub struct ModalDamping {
 }
 
 impl ModalDamping {
-    /// Damping ratio `ratio` on every elastic mode of `modes`.
+    /// Damping ratio `ratio` on every elastic mode of `modes`; the shapes of a mirror-symmetric
+    /// structure are first made exactly symmetric or antisymmetric, so that C commutes with
+    /// the mirror to round-off (a symmetric gust then keeps a symmetric response).
     pub fn new(s: &LinearStructure, modes: &NormalModes, ratio: f64) -> Self {
         let n = s.dof_count();
+        let symmetrised;
+        let modes = match MirrorMap::of(s) {
+            Some(mirror) => {
+                let mut m = modes.clone();
+                mirror.symmetrise_modes(s, &mut m);
+                symmetrised = m;
+                &symmetrised
+            }
+            None => modes,
+        };
         let elastic: Vec<usize> = (modes.rigid_body_count..modes.omega.len()).collect();
         let coefficients: Vec<f64> = elastic
             .iter()
@@ -174,21 +188,32 @@ impl ModalDamping {
         } else {
             v
         };
-        let w = self.mass.apply(v_el);
-        let w = faer::MatRef::from_column_major_slice(&w, self.mass.rank, 1);
-        let mut u = Mat::<f64>::zeros(self.mass.rank, 1);
-        faer::linalg::matmul::matmul(
-            u.as_mut(),
-            faer::Accum::Replace,
-            self.core.as_ref(),
-            w,
-            1.0,
-            faer::Par::Seq,
-        );
-        let mut out = vec![0.0; self.n];
-        let u: Vec<f64> = (0..self.mass.rank).map(|i| u[(i, 0)]).collect();
-        self.mass.add_transpose(&u, 1.0, &mut out);
-        out
+        core_product(&self.mass, &self.core, v_el)
+    }
+
+    /// The damping restricted to the symmetric subspace Q of a mirror-symmetric structure:
+    /// Qᵀ·C·Q = L_sᵀ·G_s·L_s with L_s the factor of Qᵀ·M·Q and G_s = Uᵀ·G·U, where
+    /// U = L·Q·L_s⁺ has orthonormal columns (L·Q = U·L_s, as (L·Q)ᵀ·(L·Q) = L_sᵀ·L_s).
+    pub fn restricted(&self, q: &SymmetricSubspace) -> RestrictedDamping {
+        let mass = MassFactor::new(&q.restrict_blocks(&self.blocks));
+        let mut u = Mat::<f64>::zeros(self.mass.rank, mass.rank);
+        let mut x = vec![0.0; q.reduced_len()];
+        for (b, (first, rows)) in mass.factors.iter().enumerate() {
+            for (i, row) in rows.iter().enumerate() {
+                // The row is √λ·vᵀ, so its pseudo-inverse column v/√λ is row/λ.
+                let lambda: f64 = row.iter().map(|v| v * v).sum();
+                x.iter_mut().for_each(|v| *v = 0.0);
+                for k in 0..6 {
+                    x[6 * b + k] = row[k] / lambda;
+                }
+                for (r, v) in self.mass.apply(&q.expand(&x)).into_iter().enumerate() {
+                    u[(r, first + i)] = v;
+                }
+            }
+        }
+        let g = u.transpose() * &self.core * &u;
+        let core = Mat::from_fn(mass.rank, mass.rank, |i, j| 0.5 * (g[(i, j)] + g[(j, i)]));
+        RestrictedDamping { mass, core }
     }
 
     /// Adds `scale`·C to a dense n × n matrix (column-major, `a[i + n·j]`).
@@ -201,6 +226,41 @@ impl ModalDamping {
                 a[i + n * j] += scale * c[(i, j)];
             }
         }
+    }
+}
+
+/// Lᵀ·G·L·v of a compact damping operator.
+fn core_product(mass: &MassFactor, core: &Mat<f64>, v: &[f64]) -> Vec<f64> {
+    let w = mass.apply(v);
+    let w = faer::MatRef::from_column_major_slice(&w, mass.rank, 1);
+    let mut u = Mat::<f64>::zeros(mass.rank, 1);
+    faer::linalg::matmul::matmul(
+        u.as_mut(),
+        faer::Accum::Replace,
+        core.as_ref(),
+        w,
+        1.0,
+        faer::Par::Seq,
+    );
+    let mut out = vec![0.0; mass.n];
+    let u: Vec<f64> = (0..mass.rank).map(|i| u[(i, 0)]).collect();
+    mass.add_transpose(&u, 1.0, &mut out);
+    out
+}
+
+/// The modal damping in the symmetric subspace Q of a mirror-symmetric structure:
+/// Qᵀ·C·Q = L_sᵀ·G_s·L_s ([`ModalDamping::restricted`]).
+#[derive(Debug, Clone)]
+pub struct RestrictedDamping {
+    pub mass: MassFactor,
+    pub core: Mat<f64>,
+}
+
+impl RestrictedDamping {
+    /// C·v = Q·(Qᵀ·C·Q)·Qᵀ·v for a symmetric v (C commutes with the mirror).
+    pub fn force(&self, q: &SymmetricSubspace, v: &[f64]) -> Vec<f64> {
+        let (reduced, _) = q.restrict(v);
+        q.expand(&core_product(&self.mass, &self.core, &reduced))
     }
 }
 
@@ -265,13 +325,17 @@ mod tests {
     use super::*;
     use crate::structure::ModalAnalysis;
 
-    /// The compact form equals the defining product (M·Φ)·diag(2ζω)·(M·Φ)ᵀ·v.
+    /// The compact form equals the defining product (M·Φ)·diag(2ζω)·(M·Φ)ᵀ·v, Φ the
+    /// mirror-symmetrised shapes.
     #[test]
     fn compact_form_equals_the_modal_product() {
         let model = crate::reference::gbj(1).validate().expect("valid");
         let s = LinearStructure::new(&model).expect("structure");
-        let modes = ModalAnalysis::default().solve(&s).expect("modes");
+        let mut modes = ModalAnalysis::default().solve(&s).expect("modes");
         let d = ModalDamping::new(&s, &modes, 0.02);
+        MirrorMap::of(&s)
+            .expect("GBJ is symmetric")
+            .symmetrise_modes(&s, &mut modes);
         let n = s.dof_count();
         let v: Vec<f64> = (0..n)
             .map(|i| ((i * 37 % 101) as f64 / 50.0) - 1.0)
@@ -297,5 +361,34 @@ mod tests {
             assert!((row - e).abs() <= 1e-11 * scale, "{row} vs {e}");
         }
         assert_eq!(d.mode_count(), modes.omega.len() - modes.rigid_body_count);
+    }
+
+    /// With symmetrised shapes C commutes with the mirror: a symmetric velocity field gets a
+    /// symmetric damping force (the eigen-solver's shapes left a part of 1.5e-8 outside), and
+    /// the restricted operator Qᵀ·C·Q gives the same force.
+    #[test]
+    fn damping_commutes_with_the_mirror() {
+        let model = crate::reference::gbj(1).validate().expect("valid");
+        let s = LinearStructure::new(&model).expect("structure");
+        let modes = ModalAnalysis::default().solve(&s).expect("modes");
+        let d = ModalDamping::new(&s, &modes, 0.02);
+        let structure = crate::structure::NonlinearStructure::new(s).expect("pattern");
+        let q = SymmetricSubspace::new(&structure.linear, structure.pattern().symbolic())
+            .expect("GBJ is symmetric");
+        let reduced: Vec<f64> = (0..q.reduced_len())
+            .map(|i| ((i * 37 % 101) as f64 / 50.0) - 1.0)
+            .collect();
+        let v = q.expand(&reduced);
+        let full = d.force(&[], &v, false);
+        let norm = full.iter().map(|x| x * x).sum::<f64>().sqrt();
+        assert!(
+            q.restrict(&full).1 <= 1e-12 * norm,
+            "outside {}",
+            q.restrict(&full).1
+        );
+        let restricted = d.restricted(&q).force(&q, &v);
+        for (a, b) in restricted.iter().zip(&full) {
+            assert!((a - b).abs() <= 1e-11 * norm, "{a} vs {b}");
+        }
     }
 }

@@ -6,7 +6,6 @@
 //! needs no product by C; the recursion has the scheme's own high-frequency amplification
 //! (|λ| = ρ∞ < 1), so round-off does not grow, and checked steps restart it from exact products.
 
-use super::damping::ModalDamping;
 use super::transient::{DynamicState, GeneralizedAlpha};
 
 /// C·v, C·a_alg and C·a of one state.
@@ -18,12 +17,12 @@ pub struct DampingImages {
 }
 
 impl DampingImages {
-    /// Exact products (linear kinematics: no rigid-body projection).
-    pub fn exact(d: &ModalDamping, state: &DynamicState) -> Self {
+    /// Exact products by `c` (linear kinematics: v ↦ C·v, no rigid-body projection).
+    pub fn exact(c: &dyn Fn(&[f64]) -> Vec<f64>, state: &DynamicState) -> Self {
         DampingImages {
-            velocity: d.force(&[], &state.velocity, false),
-            algorithmic: d.force(&[], &state.algorithmic_acceleration, false),
-            acceleration: d.force(&[], &state.acceleration, false),
+            velocity: c(&state.velocity),
+            algorithmic: c(&state.algorithmic_acceleration),
+            acceleration: c(&state.acceleration),
         }
     }
 
@@ -71,8 +70,9 @@ pub struct CarriedDamping {
 }
 
 impl CarriedDamping {
-    /// The images of `state`: carried if it is the state they were carried to.
-    pub fn images(&self, d: &ModalDamping, state: &DynamicState) -> DampingImages {
+    /// The images of `state`: carried if it is the state they were carried to, else products
+    /// by `c`.
+    pub fn images(&self, c: &dyn Fn(&[f64]) -> Vec<f64>, state: &DynamicState) -> DampingImages {
         match &self.carried {
             Some((key, images))
                 if key.velocity == state.velocity
@@ -81,7 +81,7 @@ impl CarriedDamping {
             {
                 images.clone()
             }
-            _ => DampingImages::exact(d, state),
+            _ => DampingImages::exact(c, state),
         }
     }
 

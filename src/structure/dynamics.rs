@@ -10,10 +10,13 @@
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
 use super::configuration::Configuration;
-use super::damping::ModalDamping;
+use std::sync::Arc;
+
+use super::damping::{ModalDamping, RestrictedDamping};
 use super::damping_carry::CarriedDamping;
 use super::inertia::{nonlinear_inertia, solve_massive};
 use super::iteration_matrix::IterationFactor;
+use super::mirror_subspace::SymmetricSubspace;
 use super::nonlinear::{FailureReason, LoadCase, NonlinearError, NonlinearStructure};
 use super::rigid_body::NodeBody;
 use super::rotation::{exp_map, log_map, orthonormalize, tangent_inverse};
@@ -85,7 +88,19 @@ pub struct TransientSolver<'a> {
     bodies: Vec<NodeBody>,
     /// Linear kinematics: the constant 6×6 mass block of every independent node.
     linear_masses: Vec<Matrix6<f64>>,
+    /// The symmetric subspace of a mirror-symmetric structure, with the damping restricted to
+    /// it (linear kinematics), while the loads stay symmetric.
+    mirror: Option<MirrorSolve>,
+    /// Set once a residual had a part outside the symmetric subspace: the run continues with
+    /// full factors.
+    mirror_left: std::cell::Cell<bool>,
     options: TransientOptions,
+}
+
+/// The symmetric subspace of the Newton corrections and the damping restricted to it.
+struct MirrorSolve {
+    subspace: Arc<SymmetricSubspace>,
+    damping: Option<RestrictedDamping>,
 }
 
 impl<'a> TransientSolver<'a> {
@@ -96,6 +111,16 @@ impl<'a> TransientSolver<'a> {
     ) -> Self {
         let bodies = structure.linear.independent_bodies();
         let linear_masses = bodies.iter().map(reference_block_mass).collect();
+        let mirror = options
+            .mirror_subspace
+            .then(|| SymmetricSubspace::new(&structure.linear, structure.pattern().symbolic()))
+            .flatten()
+            .map(|subspace| MirrorSolve {
+                damping: damping
+                    .filter(|_| options.kinematics == Kinematics::Linear)
+                    .map(|d| d.restricted(&subspace)),
+                subspace: Arc::new(subspace),
+            });
         TransientSolver {
             structure,
             reference: Configuration::reference(&structure.linear),
@@ -107,7 +132,50 @@ impl<'a> TransientSolver<'a> {
             damping,
             bodies,
             linear_masses,
+            mirror,
+            mirror_left: std::cell::Cell::new(false),
             options,
+        }
+    }
+
+    /// Whether the current factor solves in the symmetric subspace (the run so far has).
+    pub fn solves_in_symmetric_subspace(&self) -> bool {
+        !self.mirror_left.get()
+            && self
+                .factor
+                .borrow()
+                .as_ref()
+                .is_some_and(|f| f.is_mirrored())
+    }
+
+    /// C·v of linear kinematics: in the symmetric subspace while the run solves there.
+    fn linear_damping_force(&self, d: &ModalDamping, v: &[f64]) -> Vec<f64> {
+        match self.mirror.as_ref() {
+            Some(MirrorSolve {
+                subspace,
+                damping: Some(restricted),
+            }) if self.solves_in_symmetric_subspace() => restricted.force(subspace, v),
+            _ => d.force(&[], v, false),
+        }
+    }
+
+    /// The factor of the iteration matrix with these tangent values: in the symmetric subspace
+    /// when the structure and the matrix are mirror-symmetric, else full; with linear
+    /// kinematics the modal damping enters exactly (Woodbury form).
+    fn factorise(&self, values: Vec<f64>, gamma_p: f64) -> Option<IterationFactor> {
+        let linear = self.options.kinematics == Kinematics::Linear;
+        if let Some(m) = self.mirror.as_ref().filter(|_| !self.mirror_left.get()) {
+            let damping = match (linear, self.damping, &m.damping) {
+                (true, Some(_), Some(d)) => Some((d, gamma_p)),
+                _ => None,
+            };
+            if let Some(f) = IterationFactor::mirrored(m.subspace.clone(), &values, damping) {
+                return Some(f);
+            }
+        }
+        match (linear, self.damping) {
+            (true, Some(d)) => IterationFactor::with_damping(self.structure, values, d, gamma_p),
+            _ => IterationFactor::sparse(self.structure, values),
         }
     }
 
@@ -144,7 +212,9 @@ impl<'a> TransientSolver<'a> {
             tangent: false,
         };
         let loads = forcing.loads(&state, &state, at_rest);
-        let r = self.residual(&state, &loads, None, None).r;
+        let DynamicResidual {
+            r, scale, floor, ..
+        } = self.residual(&state, &loads, None, None);
         for (b, body) in self.bodies.iter().enumerate() {
             // Spatial block mass = diag(I, R)·(symmetric material form).
             let m = self.material_mass(b, body, &state);
@@ -154,6 +224,17 @@ impl<'a> TransientSolver<'a> {
             let rb = Vector6::new(f[0], f[1], f[2], mo.x, mo.y, mo.z);
             let a = solve_massive(&m, &rb);
             state.acceleration[6 * b..6 * b + 6].copy_from_slice(a.as_slice());
+        }
+        // In the symmetric subspace the run starts from the symmetric part of the accelerations:
+        // the rest is the round-off of r on near-massless directions, which the subspace would
+        // never correct; a residual outside the subspace beyond the tolerance leaves it.
+        if let Some(m) = self.mirror.as_ref().filter(|_| !self.mirror_left.get()) {
+            let target = (self.options.force_tolerance * scale).max(floor);
+            if m.subspace.restrict(&r).1 > target {
+                self.mirror_left.set(true);
+            } else {
+                m.subspace.project(&mut state.acceleration);
+            }
         }
         state
             .algorithmic_acceleration
@@ -231,12 +312,13 @@ impl<'a> TransientSolver<'a> {
                 *ri += f;
             }
         } else if let Some(d) = self.damping {
-            let (positions, spatial) = self.spatial_velocity(state);
-            let fd = d.force(
-                &positions,
-                &spatial,
-                self.options.kinematics == Kinematics::Nonlinear,
-            );
+            let fd = match self.options.kinematics {
+                Kinematics::Linear => self.linear_damping_force(d, &state.velocity),
+                Kinematics::Nonlinear => {
+                    let (positions, spatial) = self.spatial_velocity(state);
+                    d.force(&positions, &spatial, true)
+                }
+            };
             for (ri, f) in r.iter_mut().zip(fd) {
                 *ri += f;
             }
@@ -359,7 +441,8 @@ impl<'a> TransientSolver<'a> {
             && !taken.is_multiple_of(LINEAR_CHECK_STEPS);
         // … and then the damping forces are carried: C·Θ_pred and C·v_pred without a product.
         let carry = self.damping.filter(|_| exact_correction).map(|d| {
-            let images = self.carried.borrow().images(d, state);
+            let product = |v: &[f64]| self.linear_damping_force(d, v);
+            let images = self.carried.borrow().images(&product, state);
             let c_theta = images.predicted_increment(&sc, h);
             let c_velocity = images.advance(&sc, h, &c_theta).velocity;
             (images, c_theta, c_velocity)
@@ -410,14 +493,9 @@ impl<'a> TransientSolver<'a> {
             if refactor {
                 self.factor_age.set(0);
                 let values = tangent.ok_or_else(|| fail(FailureReason::SingularTangent))?;
-                let lu = match (o.kinematics, self.damping) {
-                    // Constant matrix, factorised once per run: the damping enters exactly.
-                    (Kinematics::Linear, Some(d)) => {
-                        IterationFactor::with_damping(self.structure, values, d, gamma_p)
-                    }
-                    _ => IterationFactor::sparse(self.structure, values),
-                }
-                .ok_or_else(|| fail(FailureReason::SingularTangent))?;
+                let lu = self
+                    .factorise(values, gamma_p)
+                    .ok_or_else(|| fail(FailureReason::SingularTangent))?;
                 *self.factor.borrow_mut() = Some(lu);
             }
             let guard = self.factor.borrow();
@@ -425,6 +503,16 @@ impl<'a> TransientSolver<'a> {
                 .as_ref()
                 .ok_or_else(|| fail(FailureReason::SingularTangent))?;
             let neg: Vec<f64> = r.iter().map(|x| -x).collect();
+            // A residual the symmetric subspace cannot represent beyond the tolerance means
+            // asymmetric loads: the run leaves the subspace and refactorises in full.
+            let outside = lu.unrepresented(&neg);
+            if outside > target {
+                drop(guard);
+                self.mirror_left.set(true);
+                *self.factor.borrow_mut() = None;
+                continue;
+            }
+            let mirrored = lu.is_mirrored();
             let (delta, c_delta) = lu
                 .solve_with_damping(&neg)
                 .ok_or_else(|| fail(FailureReason::SingularTangent))?;
@@ -449,6 +537,11 @@ impl<'a> TransientSolver<'a> {
                 return Ok((next, report));
             }
             self.correct(state, &delta, &mut next, &mut theta);
+            // Θ read back from the positions carries their round-off asymmetry, which nothing
+            // in the subspace would correct (the antisymmetric part only follows the recursion).
+            if let Some(m) = self.mirror.as_ref().filter(|_| mirrored) {
+                m.subspace.project(&mut theta);
+            }
             if !next.configuration.is_finite() {
                 return Err(fail(FailureReason::NotFinite));
             }

@@ -12,7 +12,10 @@ use faer::linalg::solvers::Solve;
 use faer::sparse::linalg::solvers::Lu;
 use faer::{Accum, Mat, MatRef, Par};
 
-use super::damping::{MassFactor, ModalDamping};
+use std::sync::Arc;
+
+use super::damping::{MassFactor, ModalDamping, RestrictedDamping};
+use super::mirror_subspace::SymmetricSubspace;
 use super::nonlinear::NonlinearStructure;
 
 /// The damped iteration matrix S = A + γ′·Lᵀ·G·L in Woodbury form.
@@ -30,6 +33,45 @@ pub enum IterationFactor {
     Sparse(Box<Lu<usize, f64>>),
     /// The tangent plus γ′·C (linear kinematics with damping).
     Damped(Box<DampedFactor>),
+    /// A factor of Qᵀ·S·Q in the symmetric subspace Q of a mirror-symmetric problem.
+    Mirrored {
+        subspace: Arc<SymmetricSubspace>,
+        inner: Box<IterationFactor>,
+    },
+}
+
+impl DampedFactor {
+    /// W = L·A⁻¹·Lᵀ by r sparse solves with the LU of A, then H = (I + γ′·G·W)⁻¹·γ′·G.
+    fn new(
+        lu: Lu<usize, f64>,
+        mass: MassFactor,
+        core: MatRef<'_, f64>,
+        gamma_p: f64,
+    ) -> Option<Self> {
+        let r = mass.rank();
+        let mut a_inv_lt = mass.transpose_dense();
+        lu.solve_in_place(a_inv_lt.as_mut());
+        let mut w = Mat::<f64>::zeros(r, r);
+        for j in 0..r {
+            let col: Vec<f64> = (0..a_inv_lt.nrows()).map(|i| a_inv_lt[(i, j)]).collect();
+            for (i, v) in mass.apply(&col).into_iter().enumerate() {
+                w[(i, j)] = v;
+            }
+        }
+        let g = core * gamma_p;
+        let mut capacitance = &g * &w;
+        for i in 0..r {
+            capacitance[(i, i)] += 1.0;
+        }
+        let h = capacitance.partial_piv_lu().solve(&g);
+        let finite = (0..r).all(|j| (0..r).all(|i| h[(i, j)].is_finite()));
+        finite.then_some(DampedFactor {
+            lu,
+            mass,
+            capacitance: h,
+            gamma_p,
+        })
+    }
 }
 
 impl IterationFactor {
@@ -50,32 +92,49 @@ impl IterationFactor {
         gamma_p: f64,
     ) -> Option<Self> {
         let lu = structure.factorize(values)?;
-        let mass = damping.mass_factor().clone();
-        let r = mass.rank();
-        let mut a_inv_lt = mass.transpose_dense();
-        lu.solve_in_place(a_inv_lt.as_mut());
-        let mut w = Mat::<f64>::zeros(r, r);
-        for j in 0..r {
-            let col: Vec<f64> = (0..a_inv_lt.nrows()).map(|i| a_inv_lt[(i, j)]).collect();
-            for (i, v) in mass.apply(&col).into_iter().enumerate() {
-                w[(i, j)] = v;
-            }
+        DampedFactor::new(lu, damping.mass_factor().clone(), damping.core(), gamma_p)
+            .map(|f| IterationFactor::Damped(Box::new(f)))
+    }
+
+    /// The factor of a mirror-symmetric iteration matrix in its symmetric subspace
+    /// (x = Q·S_s⁻¹·Qᵀ·b), with the restricted damping `(L_s, G_s)` when it is exact (linear
+    /// kinematics); `None` if the values are not mirror-symmetric or S_s is singular.
+    pub fn mirrored(
+        subspace: Arc<SymmetricSubspace>,
+        values: &[f64],
+        damping: Option<(&RestrictedDamping, f64)>,
+    ) -> Option<Self> {
+        if !subspace.is_symmetric(values) {
+            return None;
         }
-        let g = damping.core() * gamma_p;
-        let mut capacitance = &g * &w;
-        for i in 0..r {
-            capacitance[(i, i)] += 1.0;
-        }
-        let h = capacitance.partial_piv_lu().solve(&g);
-        let finite = (0..r).all(|j| (0..r).all(|i| h[(i, j)].is_finite()));
-        finite.then(|| {
-            IterationFactor::Damped(Box::new(DampedFactor {
+        let lu = subspace.factorize(values)?;
+        let inner = match damping {
+            Some((d, gamma_p)) => IterationFactor::Damped(Box::new(DampedFactor::new(
                 lu,
-                mass,
-                capacitance: h,
+                d.mass.clone(),
+                d.core.as_ref(),
                 gamma_p,
-            }))
+            )?)),
+            None => IterationFactor::Sparse(Box::new(lu)),
+        };
+        Some(IterationFactor::Mirrored {
+            subspace,
+            inner: Box::new(inner),
         })
+    }
+
+    /// For a factor in the symmetric subspace, the norm of the part of `b` it cannot represent
+    /// (zero for a full factor); a symmetric problem leaves only round-off there.
+    pub fn unrepresented(&self, b: &[f64]) -> f64 {
+        match self {
+            IterationFactor::Mirrored { subspace, .. } => subspace.restrict(b).1,
+            _ => 0.0,
+        }
+    }
+
+    /// Whether this factor works in the symmetric subspace.
+    pub fn is_mirrored(&self) -> bool {
+        matches!(self, IterationFactor::Mirrored { .. })
     }
 
     /// Solves S·x = b and returns, for the damped matrix, also C·x (from the Woodbury
@@ -83,6 +142,11 @@ impl IterationFactor {
     pub fn solve_with_damping(&self, b: &[f64]) -> Option<(Vec<f64>, Option<Vec<f64>>)> {
         match self {
             IterationFactor::Sparse(lu) => NonlinearStructure::solve(lu, b).map(|x| (x, None)),
+            IterationFactor::Mirrored { subspace, inner } => {
+                let (reduced, _) = subspace.restrict(b);
+                let (x, cx) = inner.solve_with_damping(&reduced)?;
+                Some((subspace.expand(&x), cx.map(|c| subspace.expand(&c))))
+            }
             IterationFactor::Damped(f) => {
                 let x0 = NonlinearStructure::solve(&f.lu, b)?;
                 let y = f.mass.apply(&x0);

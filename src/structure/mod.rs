@@ -12,6 +12,7 @@ mod dynamics;
 mod frame;
 mod inertia;
 mod iteration_matrix;
+mod mirror_subspace;
 mod modal_model;
 mod mode_shape;
 mod modes;

@@ -217,11 +217,13 @@ impl NonlinearStructure {
             let (f, m) = (r * l.force * lambda, r * l.moment * lambda);
             load_sq += f.norm_squared() + m.norm_squared();
             node_res[l.node] -= Vector6::new(f.x, f.y, f.z, m.x, m.y, m.z);
-            // −∂(R·v)/∂w = (R·v)~ for the force and the moment rows.
-            let mut k = Matrix6::zeros();
-            k.fixed_view_mut::<3, 3>(0, 3).copy_from(&f.cross_matrix());
-            k.fixed_view_mut::<3, 3>(3, 3).copy_from(&m.cross_matrix());
-            add_node_k(&mut node_k, l.node, k);
+            if with_tangent {
+                // −∂(R·v)/∂w = (R·v)~ for the force and the moment rows.
+                let mut k = Matrix6::zeros();
+                k.fixed_view_mut::<3, 3>(0, 3).copy_from(&f.cross_matrix());
+                k.fixed_view_mut::<3, 3>(3, 3).copy_from(&m.cross_matrix());
+                add_node_k(&mut node_k, l.node, k);
+            }
         }
         if let Some(g) = loads.gravity {
             let g = g * lambda;
@@ -234,11 +236,13 @@ impl NonlinearStructure {
                 let m = rs.cross(&g);
                 load_sq += f.norm_squared() + m.norm_squared();
                 node_res[n] -= Vector6::new(f.x, f.y, f.z, m.x, m.y, m.z);
-                // δ((R s) × g) = g̃ (R s)~ δw, subtracted.
-                let mut k = Matrix6::zeros();
-                k.fixed_view_mut::<3, 3>(3, 3)
-                    .copy_from(&(-g.cross_matrix() * rs.cross_matrix()));
-                add_node_k(&mut node_k, n, k);
+                if with_tangent {
+                    // δ((R s) × g) = g̃ (R s)~ δw, subtracted.
+                    let mut k = Matrix6::zeros();
+                    k.fixed_view_mut::<3, 3>(3, 3)
+                        .copy_from(&(-g.cross_matrix() * rs.cross_matrix()));
+                    add_node_k(&mut node_k, n, k);
+                }
             }
         }
         // Internal forces.

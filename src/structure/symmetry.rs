@@ -158,6 +158,41 @@ impl MirrorMap {
         modes.omega[start..end].copy_from_slice(&kq);
     }
 
+    /// Makes every classified elastic mode exactly symmetric or antisymmetric, φ ← (φ ± P·φ)/2
+    /// (P the mirror image of a reduced vector), after separating repeated frequencies: the
+    /// eigen-solver leaves a mirror defect of about 1e-8 in the shapes, and an operator built
+    /// from them (the modal damping) must commute with the mirror for a symmetric response to
+    /// stay symmetric. Does nothing if an independent node's image is not independent.
+    pub fn symmetrise_modes(&self, s: &LinearStructure, modes: &mut NormalModes) {
+        let mut block_of_node = vec![None; s.positions.len()];
+        for (b, &node) in s.dofs.owners.iter().enumerate() {
+            block_of_node[node] = Some(b);
+        }
+        let Some(image): Option<Vec<usize>> = s
+            .dofs
+            .owners
+            .iter()
+            .map(|&node| block_of_node[self.mirror[node]])
+            .collect()
+        else {
+            return;
+        };
+        self.separate_repeated_modes(s, modes);
+        let n = modes.shapes.nrows();
+        for j in modes.rigid_body_count..modes.omega.len() {
+            let q = column(&modes.shapes, j);
+            let sign = match Self::classify(self.correlation(s, &q)) {
+                Symmetry::Symmetric => 1.0,
+                Symmetry::Antisymmetric => -1.0,
+                Symmetry::Unclassified => continue,
+            };
+            for i in 0..n {
+                let mirrored = MIRROR_SIGNS[i % 6] * q[6 * image[i / 6] + i % 6];
+                modes.shapes[(i, j)] = 0.5 * (q[i] + sign * mirrored);
+            }
+        }
+    }
+
     /// Symmetry class from a correlation.
     pub fn classify(correlation: f64) -> Symmetry {
         if correlation > 0.99 {

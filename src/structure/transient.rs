@@ -80,10 +80,14 @@ pub struct TransientOptions {
     pub force_tolerance: f64,
     /// … and ‖δ‖ ≤ this × (1 + ‖Θ‖).
     pub displacement_tolerance: f64,
+    /// Solve the Newton corrections in the symmetric subspace of a mirror-symmetric structure
+    /// while the iteration matrix and the residuals stay symmetric (the exact symmetric half
+    /// model of a symmetric gust; an asymmetric residual returns the run to full solves).
+    pub mirror_subspace: bool,
 }
 
 impl TransientOptions {
-    /// Defaults: ρ∞ = 0.9, tolerances 1e-8 / 1e-10, 20 iterations.
+    /// Defaults: ρ∞ = 0.9, tolerances 1e-8 / 1e-10, 20 iterations, symmetric subspace on.
     pub fn new(step: f64, kinematics: Kinematics) -> Self {
         TransientOptions {
             step,
@@ -92,6 +96,7 @@ impl TransientOptions {
             max_iterations: 20,
             force_tolerance: 1e-8,
             displacement_tolerance: 1e-10,
+            mirror_subspace: true,
         }
     }
 }
