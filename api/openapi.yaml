@@ -616,12 +616,15 @@ components:
               min_time: { type: number }
         diagnostics:
           type: object
-          required: [steps, newton_iterations, worst_residual, wall_time_s]
+          required: [steps, newton_iterations, worst_residual, wall_time_s, symmetric_half]
           properties:
             steps: { type: integer }
             newton_iterations: { type: integer }
             worst_residual: { type: number }
             wall_time_s: { type: number }
+            symmetric_half:
+              type: boolean
+              description: the whole run solved in the symmetric half of the DOF space (mirror-symmetric aircraft and loads)
     RunDetail:
       allOf: [{ $ref: "#/components/schemas/Run" }]
       type: object

@@ -20,6 +20,7 @@ fn peak(elements_per_interval: usize, step: f64, kinematics: Kinematics) -> f64 
         step,
         duration: 0.6,
         spectral_radius: 0.9,
+        ..GustRunOptions::default()
     };
     let r = gust_response(&model, &system, &t, gust, &options).expect("run");
     r.peaks

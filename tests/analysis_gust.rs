@@ -36,6 +36,7 @@ fn run(s: &Setup, k: usize, u_ds: f64, sign: GustSign, duration: f64) -> GustRes
         step: 0.005,
         duration,
         spectral_radius: 0.9,
+        ..GustRunOptions::default()
     };
     gust_response(&s.model, &s.system, &s.trims[k], gust, &options).expect("gust run")
 }
@@ -161,6 +162,7 @@ fn huge_gust_ends_with_a_reason_or_finite_results() {
             step: 0.005,
             duration: 0.6,
             spectral_radius: 0.9,
+            ..GustRunOptions::default()
         };
         match gust_response(&s.model, &s.system, &s.trims[k], gust, &options) {
             Ok(r) => {

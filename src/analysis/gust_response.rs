@@ -29,6 +29,9 @@ pub struct GustRunOptions {
     pub duration: f64,
     /// High-frequency spectral radius of the generalised-α scheme.
     pub spectral_radius: f64,
+    /// Solve in the symmetric half of the DOF space while the aircraft, its matrices and the
+    /// loads are mirror-symmetric (a vertical gust): exact, half the unknowns.
+    pub symmetric_subspace: bool,
 }
 
 impl Default for GustRunOptions {
@@ -37,6 +40,7 @@ impl Default for GustRunOptions {
             step: 0.0025,
             duration: 1.5,
             spectral_radius: 0.9,
+            symmetric_subspace: true,
         }
     }
 }
@@ -81,6 +85,9 @@ pub struct RunDiagnostics {
     pub newton_iterations: usize,
     pub worst_residual: f64,
     pub wall_time_s: f64,
+    /// The whole run solved its Newton corrections in the symmetric half of the DOF space
+    /// (mirror-symmetric aircraft and loads; [`GustRunOptions::symmetric_subspace`]).
+    pub symmetric_half: bool,
 }
 
 /// Time histories and peaks of one gust run.
@@ -195,6 +202,7 @@ pub fn gust_response(
     let start = Instant::now();
     let mut topts = TransientOptions::new(options.step, kinematics);
     topts.scheme = GeneralizedAlpha::from_spectral_radius(options.spectral_radius);
+    topts.mirror_subspace = options.symmetric_subspace;
     let solver = TransientSolver::new(&system.structure, Some(&system.damping), topts);
     let mut forcing = AeroForcing::new(
         system,
@@ -274,6 +282,7 @@ pub fn gust_response(
             newton_iterations: iterations,
             worst_residual: worst,
             wall_time_s: start.elapsed().as_secs_f64(),
+            symmetric_half: solver.solves_in_symmetric_subspace(),
         },
     })
 }

@@ -284,6 +284,7 @@ pub fn run_analysis(
         step: o.step,
         duration: o.duration,
         spectral_radius: o.spectral_radius,
+        ..GustRunOptions::default()
     };
     let mut runs = Vec::new();
     let mut histories = Vec::new();

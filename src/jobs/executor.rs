@@ -133,6 +133,7 @@ pub fn execute(
             step: spec.options.step,
             duration: spec.options.duration,
             spectral_radius: spec.options.spectral_radius,
+            ..GustRunOptions::default()
         };
         let response = gust_response(&point.model, &point.system, t, encounter, &options)
             .map_err(|e| format!("gust response ({}): {e}", super::kinematics_name(k)))?;

@@ -160,6 +160,7 @@ fn run_design_point(
         step: o.step,
         duration: o.duration,
         spectral_radius: o.spectral_radius,
+        ..GustRunOptions::default()
     };
     mine.iter()
         .map(|&a| {
