@@ -133,6 +133,7 @@ fn gust_downwash_reaches_the_tail_one_wake_transit_later() {
         step: 0.0025,
         duration: 0.6,
         spectral_radius: 0.9,
+        ..GustRunOptions::default()
     };
     let mut histories = Vec::new();
     for kinematics in [Kinematics::Linear, Kinematics::Nonlinear] {

@@ -56,6 +56,7 @@ fn gbj_paper_gust_linear_and_nonlinear() {
         step: 0.005,
         duration: 10.0 / 140.0 + 1.5,
         spectral_radius: 0.9,
+        ..GustRunOptions::default()
     };
     for kinematics in [Kinematics::Linear, Kinematics::Nonlinear] {
         let t = trim(&system, kinematics, &TrimOptions::default()).expect("trims");
