@@ -109,6 +109,10 @@ impl AeroelasticModel {
         let modes = ModalAnalysis::default().solve(&linear)?;
         let damping = ModalDamping::new(&linear, &modes, zeta);
         let structure = NonlinearStructure::new(linear)?;
+        let damping = match structure.symmetric_subspace() {
+            Some(q) => damping.with_symmetric_half(q),
+            None => damping,
+        };
         let mut strips = AeroStrips::from_model(model)?;
         if strips.is_empty() {
             return Err(AeroelasticError::NoLiftingSurface);

@@ -114,6 +114,8 @@ pub struct ModalDamping {
     free: bool,
     /// 6×6 mass blocks of the independent nodes (the reduced M is block diagonal).
     blocks: Vec<Matrix6<f64>>,
+    /// The damping in the symmetric half of the structure's DOF space, when set up.
+    symmetric_half: Option<RestrictedDamping>,
 }
 
 impl ModalDamping {
@@ -158,7 +160,20 @@ impl ModalDamping {
             core,
             free: modes.rigid_body_count > 0,
             blocks,
+            symmetric_half: None,
         }
+    }
+
+    /// Keeps the damping restricted to the structure's symmetric subspace (model set-up, so
+    /// that every symmetric run of the model shares it).
+    pub fn with_symmetric_half(mut self, q: &SymmetricSubspace) -> Self {
+        self.symmetric_half = Some(self.restricted(q));
+        self
+    }
+
+    /// The damping restricted by [`ModalDamping::with_symmetric_half`].
+    pub fn symmetric_half(&self) -> Option<&RestrictedDamping> {
+        self.symmetric_half.as_ref()
     }
 
     /// Number of damped modes.

@@ -10,12 +10,13 @@
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
 use super::configuration::Configuration;
+use std::borrow::Cow;
 use std::sync::Arc;
 
 use super::damping::{ModalDamping, RestrictedDamping};
 use super::damping_carry::CarriedDamping;
 use super::inertia::{nonlinear_inertia, solve_massive};
-use super::iteration_matrix::IterationFactor;
+use super::iteration_matrix::{Correction, IterationFactor};
 use super::mirror_subspace::SymmetricSubspace;
 use super::nonlinear::{FailureReason, LoadCase, NonlinearError, NonlinearStructure};
 use super::rigid_body::NodeBody;
@@ -90,7 +91,7 @@ pub struct TransientSolver<'a> {
     linear_masses: Vec<Matrix6<f64>>,
     /// The symmetric subspace of a mirror-symmetric structure, with the damping restricted to
     /// it (linear kinematics), while the loads stay symmetric.
-    mirror: Option<MirrorSolve>,
+    mirror: Option<MirrorSolve<'a>>,
     /// Set once a residual had a part outside the symmetric subspace: the run continues with
     /// full factors.
     mirror_left: std::cell::Cell<bool>,
@@ -98,9 +99,9 @@ pub struct TransientSolver<'a> {
 }
 
 /// The symmetric subspace of the Newton corrections and the damping restricted to it.
-struct MirrorSolve {
+struct MirrorSolve<'a> {
     subspace: Arc<SymmetricSubspace>,
-    damping: Option<RestrictedDamping>,
+    damping: Option<Cow<'a, RestrictedDamping>>,
 }
 
 impl<'a> TransientSolver<'a> {
@@ -111,15 +112,18 @@ impl<'a> TransientSolver<'a> {
     ) -> Self {
         let bodies = structure.linear.independent_bodies();
         let linear_masses = bodies.iter().map(reference_block_mass).collect();
-        let mirror = options
-            .mirror_subspace
-            .then(|| SymmetricSubspace::new(&structure.linear, structure.pattern().symbolic()))
-            .flatten()
+        let linear = options.kinematics == Kinematics::Linear;
+        let mirror = structure
+            .symmetric_subspace()
+            .filter(|_| options.mirror_subspace)
             .map(|subspace| MirrorSolve {
                 damping: damping
-                    .filter(|_| options.kinematics == Kinematics::Linear)
-                    .map(|d| d.restricted(&subspace)),
-                subspace: Arc::new(subspace),
+                    .filter(|_| linear)
+                    .map(|d| match d.symmetric_half() {
+                        Some(r) => Cow::Borrowed(r),
+                        None => Cow::Owned(d.restricted(subspace)),
+                    }),
+                subspace: subspace.clone(),
             });
         TransientSolver {
             structure,
@@ -166,7 +170,7 @@ impl<'a> TransientSolver<'a> {
         let linear = self.options.kinematics == Kinematics::Linear;
         if let Some(m) = self.mirror.as_ref().filter(|_| !self.mirror_left.get()) {
             let damping = match (linear, self.damping, &m.damping) {
-                (true, Some(_), Some(d)) => Some((d, gamma_p)),
+                (true, Some(_), Some(d)) => Some((d.as_ref(), gamma_p)),
                 _ => None,
             };
             if let Some(f) = IterationFactor::mirrored(m.subspace.clone(), &values, damping) {
@@ -503,19 +507,22 @@ impl<'a> TransientSolver<'a> {
                 .as_ref()
                 .ok_or_else(|| fail(FailureReason::SingularTangent))?;
             let neg: Vec<f64> = r.iter().map(|x| -x).collect();
+            let mirrored = lu.is_mirrored();
+            let Correction {
+                delta,
+                c_delta,
+                outside,
+            } = lu
+                .solve_with_damping(&neg)
+                .ok_or_else(|| fail(FailureReason::SingularTangent))?;
             // A residual the symmetric subspace cannot represent beyond the tolerance means
             // asymmetric loads: the run leaves the subspace and refactorises in full.
-            let outside = lu.unrepresented(&neg);
             if outside > target {
                 drop(guard);
                 self.mirror_left.set(true);
                 *self.factor.borrow_mut() = None;
                 continue;
             }
-            let mirrored = lu.is_mirrored();
-            let (delta, c_delta) = lu
-                .solve_with_damping(&neg)
-                .ok_or_else(|| fail(FailureReason::SingularTangent))?;
             drop(guard);
             let dn = delta.iter().map(|x| x * x).sum::<f64>().sqrt();
             let tn = theta.iter().map(|x| x * x).sum::<f64>().sqrt();

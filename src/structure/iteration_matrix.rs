@@ -18,6 +18,16 @@ use super::damping::{MassFactor, ModalDamping, RestrictedDamping};
 use super::mirror_subspace::SymmetricSubspace;
 use super::nonlinear::NonlinearStructure;
 
+/// A Newton correction δ = S⁻¹·b.
+pub struct Correction {
+    pub delta: Vec<f64>,
+    /// C·δ, from the Woodbury form of a damped matrix.
+    pub c_delta: Option<Vec<f64>>,
+    /// For a factor in the symmetric subspace, the norm of the part of b it cannot represent
+    /// (zero for a full factor); a symmetric problem leaves only round-off there.
+    pub outside: f64,
+}
+
 /// The damped iteration matrix S = A + γ′·Lᵀ·G·L in Woodbury form.
 pub struct DampedFactor {
     lu: Lu<usize, f64>,
@@ -123,15 +133,6 @@ impl IterationFactor {
         })
     }
 
-    /// For a factor in the symmetric subspace, the norm of the part of `b` it cannot represent
-    /// (zero for a full factor); a symmetric problem leaves only round-off there.
-    pub fn unrepresented(&self, b: &[f64]) -> f64 {
-        match self {
-            IterationFactor::Mirrored { subspace, .. } => subspace.restrict(b).1,
-            _ => 0.0,
-        }
-    }
-
     /// Whether this factor works in the symmetric subspace.
     pub fn is_mirrored(&self) -> bool {
         matches!(self, IterationFactor::Mirrored { .. })
@@ -139,13 +140,24 @@ impl IterationFactor {
 
     /// Solves S·x = b and returns, for the damped matrix, also C·x (from the Woodbury
     /// correction, without a product by C); `None` if the solution is not finite.
-    pub fn solve_with_damping(&self, b: &[f64]) -> Option<(Vec<f64>, Option<Vec<f64>>)> {
+    pub fn solve_with_damping(&self, b: &[f64]) -> Option<Correction> {
+        let full = |(delta, c_delta)| Correction {
+            delta,
+            c_delta,
+            outside: 0.0,
+        };
         match self {
-            IterationFactor::Sparse(lu) => NonlinearStructure::solve(lu, b).map(|x| (x, None)),
+            IterationFactor::Sparse(lu) => {
+                NonlinearStructure::solve(lu, b).map(|x| full((x, None)))
+            }
             IterationFactor::Mirrored { subspace, inner } => {
-                let (reduced, _) = subspace.restrict(b);
-                let (x, cx) = inner.solve_with_damping(&reduced)?;
-                Some((subspace.expand(&x), cx.map(|c| subspace.expand(&c))))
+                let (reduced, outside) = subspace.restrict(b);
+                let c = inner.solve_with_damping(&reduced)?;
+                Some(Correction {
+                    delta: subspace.expand(&c.delta),
+                    c_delta: c.c_delta.map(|x| subspace.expand(&x)),
+                    outside,
+                })
             }
             IterationFactor::Damped(f) => {
                 let x0 = NonlinearStructure::solve(&f.lu, b)?;
@@ -161,7 +173,7 @@ impl IterationFactor {
                 let x = NonlinearStructure::solve(&f.lu, &rhs)?;
                 let mut cx = vec![0.0; b.len()];
                 f.mass.add_transpose(&z, 1.0 / f.gamma_p, &mut cx);
-                Some((x, Some(cx)))
+                Some(full((x, Some(cx))))
             }
         }
     }

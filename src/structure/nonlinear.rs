@@ -4,6 +4,8 @@
 //! The tangent is assembled into a fixed block pattern and factorised by sparse LU whose
 //! symbolic analysis is computed once and reused by every iteration.
 
+use std::sync::Arc;
+
 use faer::linalg::solvers::Solve;
 use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
 use nalgebra::{Matrix6, SMatrix, Vector3, Vector6};
@@ -12,6 +14,7 @@ use super::StructureError;
 use super::assembly::LinearStructure;
 use super::configuration::Configuration;
 use super::corotational::CoRotationalBeam;
+use super::mirror_subspace::SymmetricSubspace;
 use super::sparse_pattern::BlockPattern;
 use super::statics::NodalLoad;
 
@@ -91,6 +94,8 @@ pub struct NonlinearStructure {
     pub elements: Vec<CoRotationalBeam>,
     pattern: BlockPattern,
     symbolic_lu: SymbolicLu<usize>,
+    /// The symmetric half of the DOF space, for a mirror-symmetric structure.
+    mirror: Option<Arc<SymmetricSubspace>>,
 }
 
 /// Residual (internal − external) and, when asked, tangent values in the block pattern.
@@ -128,12 +133,19 @@ impl NonlinearStructure {
         let pattern = BlockPattern::new(linear.dof_count(), blocks)?;
         let symbolic_lu = SymbolicLu::try_new(pattern.symbolic().as_ref())
             .map_err(|e| StructureError::Assembly(format!("{e:?}")))?;
+        let mirror = SymmetricSubspace::new(&linear, pattern.symbolic()).map(Arc::new);
         Ok(NonlinearStructure {
             linear,
             elements,
             pattern,
             symbolic_lu,
+            mirror,
         })
+    }
+
+    /// The symmetric half of the DOF space of a mirror-symmetric structure.
+    pub fn symmetric_subspace(&self) -> Option<&Arc<SymmetricSubspace>> {
+        self.mirror.as_ref()
     }
 
     /// Number of reduced DOFs.
@@ -201,7 +213,12 @@ impl NonlinearStructure {
         let s = &self.linear;
         let nn = config.nodes.len();
         let mut node_res = vec![Vector6::<f64>::zeros(); nn];
-        let mut node_k: Vec<Option<Matrix6<f64>>> = vec![None; nn];
+        // Load stiffness per node, only when a tangent is asked for.
+        let mut node_k: Vec<Option<Matrix6<f64>>> = if with_tangent {
+            vec![None; nn]
+        } else {
+            Vec::new()
+        };
         let mut tangent = with_tangent.then(|| self.pattern.zeros());
         let mut load_sq = 0.0;
         // External loads (subtracted) and their stiffness.
