@@ -3,8 +3,9 @@
 use super::*;
 use crate::model::*;
 use crate::structure::assembly::LinearStructure;
+use crate::structure::nonlinear::LoadCase;
 use crate::structure::statics::NodalLoad;
-use crate::structure::transient::LoadHistory;
+use crate::structure::transient::{ExternalLoads, LoadHistory};
 
 fn structure() -> NonlinearStructure {
     let sec = Section {
