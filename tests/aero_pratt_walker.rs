@@ -76,6 +76,7 @@ fn lift(
                 lag,
                 gust: &g,
                 controls: &[],
+                rotation_vectors: None,
             },
         )
         .expect("loads");

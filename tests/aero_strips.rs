@@ -273,6 +273,7 @@ fn left_right_symmetry() {
             lag: &lag,
             gust: &gust,
             controls: &[-0.02],
+            rotation_vectors: None,
         };
         let loads = aero
             .evaluate(mode, &state)
@@ -315,6 +316,7 @@ fn linear_operator_is_the_linearisation_of_the_nonlinear_evaluation() {
                 lag,
                 gust,
                 controls: &[u],
+                rotation_vectors: None,
             };
             let l = aero
                 .evaluate(Kinematics::Nonlinear, &state)
@@ -342,6 +344,7 @@ fn linear_operator_is_the_linearisation_of_the_nonlinear_evaluation() {
             lag: &lag0,
             gust: &gust0,
             controls: &[0.03],
+            rotation_vectors: None,
         };
         let l = aero
             .evaluate(Kinematics::Linear, &state)
@@ -490,6 +493,7 @@ fn linear_operator_is_the_linearisation_of_the_nonlinear_evaluation() {
             lag: &lag,
             gust: &gust0,
             controls: &[0.03],
+            rotation_vectors: None,
         };
         let flat = |mode| {
             let l = aero
@@ -571,6 +575,7 @@ fn large_rotation_keeps_lift_perpendicular_to_the_relative_wind() {
         lag: &[],
         gust: &[],
         controls: &[0.0],
+        rotation_vectors: None,
     };
     let lag = aero
         .steady_lag_states(Kinematics::Nonlinear, &state)
@@ -634,6 +639,7 @@ fn pitched_model_axes_are_a_change_of_frame() {
             lag: &[],
             gust: &g,
             controls: &[0.02],
+            rotation_vectors: None,
         };
         let lag = aero
             .steady_lag_states(Kinematics::Nonlinear, &state)

@@ -84,6 +84,7 @@ fn evaluate(
         lag,
         gust,
         controls: &[],
+        rotation_vectors: None,
     };
     let loads = aero
         .evaluate(mode, &state)

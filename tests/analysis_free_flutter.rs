@@ -176,6 +176,7 @@ fn rigid_derivatives(system: &AeroelasticModel, cg: Vector3<f64>) -> [[f64; 3]; 
             lag: &[],
             gust: &[],
             controls: &controls,
+            rotation_vectors: None,
         };
         let lag = aero
             .steady_lag_states(AeroKinematics::Linear, &probe)

@@ -321,8 +321,11 @@ fn block_inputs(
     for (j, &node) in b.nodes.iter().enumerate() {
         let m = &state.nodes[node];
         let a = state.accelerations.map(|a| a[node]).unwrap_or_default();
+        let theta = state
+            .rotation_vectors
+            .map_or_else(|| log_so3(&m.r), |r| r[node]);
         let blocks = [
-            (COL_DISPLACEMENT, m.x - jig[node], log_so3(&m.r)),
+            (COL_DISPLACEMENT, m.x - jig[node], theta),
             (COL_VELOCITY, m.v, m.omega),
             (COL_ACCELERATION, a.linear, a.angular),
         ];

@@ -140,6 +140,9 @@ pub struct AeroState<'a> {
     pub gust: &'a [V3],
     /// One per control variable ([`AeroStrips::controls`]) [rad].
     pub controls: &'a [f64],
+    /// One per model node: log R, the rotation vector since the jig, when the caller has it
+    /// (linear kinematics integrate it); `None` takes it from the rotation matrices.
+    pub rotation_vectors: Option<&'a [V3]>,
 }
 
 /// Loads and diagnostics of one strip.

@@ -15,7 +15,6 @@ use crate::structure::{
 };
 
 /// Strip loads and lag states at the end of a step.
-#[derive(Clone)]
 struct StripStep {
     nodal: Vec<nalgebra::Vector6<f64>>,
     lag: Vec<f64>,
@@ -145,12 +144,17 @@ impl<'a> AeroForcing<'a> {
     ) -> Result<R, StripError> {
         let (motions, accelerations) = self.system.node_motions(state, self.kinematics);
         let gust = self.gust_velocities(&motions, state.time)?;
+        let rotations = match self.kinematics {
+            Kinematics::Linear => Some(self.system.node_rotation_vectors(state)),
+            Kinematics::Nonlinear => None,
+        };
         f(&AeroState {
             nodes: &motions,
             accelerations: Some(&accelerations),
             lag: &self.lag,
             gust: &gust,
             controls: &self.controls,
+            rotation_vectors: rotations.as_deref(),
         })
     }
 
@@ -267,14 +271,11 @@ impl Forcing for AeroForcing<'_> {
     ) -> ExternalLoads {
         self.step = c.step;
         let mut case = self.system.gravity();
-        let evaluated = self.evaluate_step(state, c.step);
-        self.last = evaluated
-            .as_ref()
-            .ok()
-            .map(|step| (state.time, step.clone()));
-        match evaluated {
-            Ok(StripStep { nodal, .. }) => {
-                case.dead = nodal
+        self.last = None;
+        match self.evaluate_step(state, c.step) {
+            Ok(step) => {
+                case.dead = step
+                    .nodal
                     .iter()
                     .enumerate()
                     .filter(|(_, f)| f.iter().any(|x| *x != 0.0))
@@ -284,6 +285,7 @@ impl Forcing for AeroForcing<'_> {
                         moment: Vector3::new(f[3], f[4], f[5]),
                     })
                     .collect();
+                self.last = Some((state.time, step));
             }
             Err(e) => {
                 self.failure = Some(e);

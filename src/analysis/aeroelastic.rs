@@ -289,6 +289,22 @@ impl AeroelasticModel {
             .unzip()
     }
 
+    /// The rotation vector since the jig of every model node of a linear-kinematics state (a
+    /// slave turns with its master), which the linear strips take as their rotation input.
+    pub fn node_rotation_vectors(&self, state: &DynamicState) -> Vec<Vector3<f64>> {
+        let s = &self.structure.linear;
+        s.dofs
+            .nodes
+            .iter()
+            .map(|d| match d {
+                NodeDofs::Independent(first) | NodeDofs::Slave { first, .. } => {
+                    state.rotations[first / 6]
+                }
+                NodeDofs::Fixed => Vector3::zeros(),
+            })
+            .collect()
+    }
+
     /// −∂f_aero/∂(δu, δw) as node-pair blocks, from the exact linear operator at the jig, with
     /// the lag states condensed by `kappa` (per strip and Wagner state: ∂z/∂α_in) and the
     /// velocity/acceleration columns scaled by γ′ and β′.

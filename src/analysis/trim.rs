@@ -141,6 +141,7 @@ fn steady_loads(
             lag: &zeros,
             gust,
             controls,
+            rotation_vectors: None,
         };
         system
             .aero
@@ -163,6 +164,7 @@ fn steady_loads(
         lag: &zeros,
         gust: &gust,
         controls,
+        rotation_vectors: None,
     };
     let loads = system
         .aero

@@ -149,6 +149,7 @@ fn loads(
             lag,
             gust: &[],
             controls,
+            rotation_vectors: None,
         },
     )?;
     let f = reduce(linear, config, &out.nodal);
@@ -181,6 +182,7 @@ fn steady_loads(
             lag: &[],
             gust: &[],
             controls: &controls,
+            rotation_vectors: None,
         },
     )?;
     let (f, _) = loads(linear, aero, config, &zeros, &zeros, &lag, &controls, speed)?;
