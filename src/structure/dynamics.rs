@@ -90,8 +90,8 @@ pub struct TransientSolver<'a> {
     /// The symmetric subspace of a mirror-symmetric structure, with the damping restricted to
     /// it (linear kinematics), while the loads stay symmetric.
     mirror: Option<MirrorSolve<'a>>,
-    /// Set once a residual had a part outside the symmetric subspace: the run continues with
-    /// full factors.
+    /// Set once a matrix was not mirror-symmetric or a residual had a part outside the
+    /// symmetric subspace: the run continues with full factors.
     mirror_left: std::cell::Cell<bool>,
     options: TransientOptions,
 }
@@ -140,7 +140,8 @@ impl<'a> TransientSolver<'a> {
         }
     }
 
-    /// Whether the current factor solves in the symmetric subspace (the run so far has).
+    /// Whether the run so far has solved every correction in the symmetric subspace (it
+    /// leaves for good at an asymmetric matrix or residual).
     pub fn solves_in_symmetric_subspace(&self) -> bool {
         !self.mirror_left.get()
             && self
@@ -174,6 +175,8 @@ impl<'a> TransientSolver<'a> {
             if let Some(f) = IterationFactor::mirrored(m.subspace.clone(), &values, damping) {
                 return Some(f);
             }
+            // Not mirror-symmetric (or singular there): the run continues with full factors.
+            self.mirror_left.set(true);
         }
         match (linear, self.damping) {
             (true, Some(d)) => IterationFactor::with_damping(self.structure, values, d, gamma_p),
