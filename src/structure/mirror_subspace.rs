@@ -16,10 +16,7 @@ use faer::sparse::{SparseColMat, SymbolicSparseColMat, Triplet};
 use nalgebra::Matrix6;
 
 use super::assembly::LinearStructure;
-use super::symmetry::MirrorMap;
-
-/// Mirror signs of the six DOFs of a block: (u_x, −u_y, u_z, −θ_x, θ_y, −θ_z).
-const SIGNS: [f64; 6] = [1.0, -1.0, 1.0, -1.0, 1.0, -1.0];
+use super::symmetry::{MIRROR_SIGNS, MirrorMap};
 
 /// An operator counts as mirror-symmetric when |A_ij − s_i·s_j·A_i′j′| stays below this
 /// fraction of max|A| (round-off of the assembly; the aerodynamic tangents of mirrored strips
@@ -32,8 +29,6 @@ const SYMMETRY_TOLERANCE: f64 = 1e-10;
 pub struct SymmetricSubspace {
     /// Per full DOF: its reduced DOF and the coefficient Q_iI, `None` when held at zero.
     rows: Vec<Option<(usize, f64)>>,
-    /// Per full DOF: its mirror-image DOF.
-    image: Vec<usize>,
     /// Per full DOF block: its representative (reduced) block.
     representative: Vec<usize>,
     /// Reduced DOF count n_s (six per representative block).
@@ -54,22 +49,9 @@ impl SymmetricSubspace {
     /// The subspace of a structure whose independent node blocks are mirror images of each
     /// other, for matrices of the full `pattern`; `None` for an asymmetric structure.
     pub fn new(s: &LinearStructure, pattern: &SymbolicSparseColMat<usize>) -> Option<Self> {
-        let mirror = MirrorMap::of(s)?;
-        let blocks = s.dofs.owners.len();
+        let image_block = MirrorMap::of(s)?.block_images(s)?;
+        let blocks = image_block.len();
         let n = 6 * blocks;
-        let mut block_of_node = vec![None; s.positions.len()];
-        for (b, &node) in s.dofs.owners.iter().enumerate() {
-            block_of_node[node] = Some(b);
-        }
-        let image_block: Vec<usize> = s
-            .dofs
-            .owners
-            .iter()
-            .map(|&node| block_of_node[mirror.mirror[node]])
-            .collect::<Option<_>>()?;
-        if (0..blocks).any(|b| image_block[image_block[b]] != b) {
-            return None;
-        }
         let mut representative = vec![0; blocks];
         let mut count = 0;
         for b in 0..blocks {
@@ -89,7 +71,7 @@ impl SymmetricSubspace {
         let mut held_dofs = Vec::new();
         for b in 0..blocks {
             let (partner, rep) = (image_block[b], representative[b]);
-            for (k, &sign) in SIGNS.iter().enumerate() {
+            for (k, &sign) in MIRROR_SIGNS.iter().enumerate() {
                 let (i, reduced) = (6 * b + k, 6 * rep + k);
                 image[i] = 6 * partner + k;
                 rows[i] = match partner.cmp(&b) {
@@ -116,7 +98,7 @@ impl SymmetricSubspace {
         for j in 0..n {
             for &i in &row_idx[col_ptr[j]..col_ptr[j + 1]] {
                 mirror_entry.push(entry(image[i], image[j])?);
-                entry_signs.push(SIGNS[i % 6] * SIGNS[j % 6]);
+                entry_signs.push(MIRROR_SIGNS[i % 6] * MIRROR_SIGNS[j % 6]);
                 if let (Some((ri, _)), Some((rj, _))) = (rows[i], rows[j]) {
                     triplets.push(Triplet::new(ri, rj, 0.0));
                 }
@@ -146,7 +128,6 @@ impl SymmetricSubspace {
         let symbolic_lu = SymbolicLu::try_new(reduced_pattern.as_ref()).ok()?;
         Some(SymmetricSubspace {
             rows,
-            image,
             representative,
             reduced,
             scatter,
@@ -235,10 +216,5 @@ impl SymmetricSubspace {
             }
         }
         out
-    }
-
-    /// Mirror-image DOF of each full DOF.
-    pub fn image(&self) -> &[usize] {
-        &self.image
     }
 }

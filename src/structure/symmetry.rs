@@ -28,7 +28,8 @@ pub enum Symmetry {
     Unclassified,
 }
 
-const MIRROR_SIGNS: [f64; 6] = [1.0, -1.0, 1.0, -1.0, 1.0, -1.0];
+/// Mirror signs of the six DOFs of a block: (u_x, −u_y, u_z, −θ_x, θ_y, −θ_z).
+pub(super) const MIRROR_SIGNS: [f64; 6] = [1.0, -1.0, 1.0, -1.0, 1.0, -1.0];
 
 impl MirrorMap {
     /// The mirror map of a structure, if every node has a mirror node within `1e-6` of the
@@ -158,23 +159,31 @@ impl MirrorMap {
         modes.omega[start..end].copy_from_slice(&kq);
     }
 
+    /// The mirror-image independent block of every independent node block, if every image is
+    /// independent and the map pairs blocks (an involution).
+    pub fn block_images(&self, s: &LinearStructure) -> Option<Vec<usize>> {
+        let mut block_of_node = vec![None; s.positions.len()];
+        for (b, &node) in s.dofs.owners.iter().enumerate() {
+            block_of_node[node] = Some(b);
+        }
+        let image: Vec<usize> = s
+            .dofs
+            .owners
+            .iter()
+            .map(|&node| block_of_node[self.mirror[node]])
+            .collect::<Option<_>>()?;
+        (0..image.len())
+            .all(|b| image[image[b]] == b)
+            .then_some(image)
+    }
+
     /// Makes every classified elastic mode exactly symmetric or antisymmetric, φ ← (φ ± P·φ)/2
     /// (P the mirror image of a reduced vector), after separating repeated frequencies: the
     /// eigen-solver leaves a mirror defect of about 1e-8 in the shapes, and an operator built
     /// from them (the modal damping) must commute with the mirror for a symmetric response to
     /// stay symmetric. Does nothing if an independent node's image is not independent.
     pub fn symmetrise_modes(&self, s: &LinearStructure, modes: &mut NormalModes) {
-        let mut block_of_node = vec![None; s.positions.len()];
-        for (b, &node) in s.dofs.owners.iter().enumerate() {
-            block_of_node[node] = Some(b);
-        }
-        let Some(image): Option<Vec<usize>> = s
-            .dofs
-            .owners
-            .iter()
-            .map(|&node| block_of_node[self.mirror[node]])
-            .collect()
-        else {
+        let Some(image) = self.block_images(s) else {
             return;
         };
         self.separate_repeated_modes(s, modes);
