@@ -10,7 +10,6 @@
 use nalgebra::{Matrix3, Matrix6, Vector3};
 
 use super::configuration::Configuration;
-use std::borrow::Cow;
 use std::sync::Arc;
 
 use super::damping::{ModalDamping, RestrictedDamping};
@@ -99,7 +98,7 @@ pub struct TransientSolver<'a> {
 /// The symmetric subspace of the Newton corrections and the damping restricted to it.
 struct MirrorSolve<'a> {
     subspace: Arc<SymmetricSubspace>,
-    damping: Option<Cow<'a, RestrictedDamping>>,
+    damping: Option<&'a RestrictedDamping>,
 }
 
 impl<'a> TransientSolver<'a> {
@@ -110,18 +109,18 @@ impl<'a> TransientSolver<'a> {
     ) -> Self {
         let bodies = structure.linear.independent_bodies();
         let linear_masses = bodies.iter().map(reference_block_mass).collect();
-        let linear = options.kinematics == Kinematics::Linear;
+        // Linear kinematics put the damping into the factor exactly, so a damped linear run
+        // solves in the subspace only with the damping restricted at model set-up.
+        let damped_linear = options.kinematics == Kinematics::Linear && damping.is_some();
         let mirror = structure
             .symmetric_subspace()
             .filter(|_| options.mirror_subspace)
-            .map(|subspace| MirrorSolve {
-                damping: damping
-                    .filter(|_| linear)
-                    .map(|d| match d.symmetric_half() {
-                        Some(r) => Cow::Borrowed(r),
-                        None => Cow::Owned(d.restricted(subspace)),
-                    }),
-                subspace: subspace.clone(),
+            .and_then(|subspace| {
+                let restricted = damping.and_then(ModalDamping::symmetric_half);
+                (!damped_linear || restricted.is_some()).then(|| MirrorSolve {
+                    subspace: subspace.clone(),
+                    damping: restricted.filter(|_| damped_linear),
+                })
             });
         TransientSolver {
             structure,
@@ -169,7 +168,7 @@ impl<'a> TransientSolver<'a> {
         let linear = self.options.kinematics == Kinematics::Linear;
         if let Some(m) = self.mirror.as_ref().filter(|_| !self.mirror_left.get()) {
             let damping = match (linear, self.damping, &m.damping) {
-                (true, Some(_), Some(d)) => Some((d.as_ref(), gamma_p)),
+                (true, Some(_), Some(d)) => Some((*d, gamma_p)),
                 _ => None,
             };
             if let Some(f) = IterationFactor::mirrored(m.subspace.clone(), &values, damping) {
