@@ -293,15 +293,8 @@ impl AeroelasticModel {
     /// slave turns with its master), which the linear strips take as their rotation input.
     pub fn node_rotation_vectors(&self, state: &DynamicState) -> Vec<Vector3<f64>> {
         let s = &self.structure.linear;
-        s.dofs
-            .nodes
-            .iter()
-            .map(|d| match d {
-                NodeDofs::Independent(first) | NodeDofs::Slave { first, .. } => {
-                    state.rotations[first / 6]
-                }
-                NodeDofs::Fixed => Vector3::zeros(),
-            })
+        (0..s.positions.len())
+            .map(|node| state.node_rotation_vector(s, node))
             .collect()
     }
 

@@ -156,10 +156,7 @@ pub fn station_loads(
             let mut u = SVector::<f64, 12>::zeros();
             for (k, &n) in nodes.iter().enumerate() {
                 let x = state.configuration.nodes[n].x - s.linear.positions[n];
-                let th = match s.linear.dofs.node_map(n) {
-                    Some((first, _)) => state.rotations[first / 6],
-                    None => Vector3::zeros(),
-                };
+                let th = state.node_rotation_vector(&s.linear, n);
                 u.fixed_rows_mut::<3>(6 * k).copy_from(&x);
                 u.fixed_rows_mut::<3>(6 * k + 3).copy_from(&th);
             }

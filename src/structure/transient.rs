@@ -3,7 +3,9 @@
 
 use nalgebra::{Matrix6, Vector3};
 
+use super::assembly::LinearStructure;
 use super::configuration::Configuration;
+use super::constraints::NodeDofs;
 use super::nonlinear::LoadCase;
 
 /// Which equations are integrated.
@@ -112,6 +114,19 @@ pub struct DynamicState {
     pub velocity: Vec<f64>,
     pub acceleration: Vec<f64>,
     pub algorithmic_acceleration: Vec<f64>,
+}
+
+impl DynamicState {
+    /// Linear kinematics: the rotation vector since the jig of model node `node` (a slave
+    /// turns with its master, a fixed node not at all).
+    pub fn node_rotation_vector(&self, s: &LinearStructure, node: usize) -> Vector3<f64> {
+        match &s.dofs.nodes[node] {
+            NodeDofs::Independent(first) | NodeDofs::Slave { first, .. } => {
+                self.rotations[first / 6]
+            }
+            NodeDofs::Fixed => Vector3::zeros(),
+        }
+    }
 }
 
 /// Diagnostics of one step.
