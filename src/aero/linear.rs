@@ -14,6 +14,7 @@
 
 use nalgebra::{DMatrix, DVector, Matrix3, SMatrix, SVector, Vector3, Vector6};
 
+use super::linear_mirror::{StripMirror, mirror_node_load};
 use super::motion::{NodeMotion, kinematics, log_so3};
 use super::strips::{AeroStrip, AeroStrips, ChordPoint};
 use super::unsteady::{
@@ -101,6 +102,8 @@ pub struct LinearAero {
     blocks: Vec<StripBlock>,
     /// Per strip the rows a time step needs — nodal loads, α_in, α_g — contiguous.
     compact: Vec<CompactBlock>,
+    /// The strips' mirror images, when every block is the mirror of its image's.
+    mirror: Option<StripMirror>,
     controls: usize,
     nodes: usize,
 }
@@ -122,9 +125,11 @@ impl LinearAero {
             })
             .collect();
         let compact = blocks.iter().map(CompactBlock::new).collect();
+        let mirror = StripMirror::of(strips, &blocks);
         LinearAero {
             blocks,
             compact,
+            mirror,
             controls: controls.len(),
             nodes: strips.node_count(),
         }
@@ -132,6 +137,11 @@ impl LinearAero {
 
     pub fn blocks(&self) -> &[StripBlock] {
         &self.blocks
+    }
+
+    /// The strips' mirror images about the x–z plane, if the operator is mirror-symmetric.
+    pub fn mirror(&self) -> Option<&StripMirror> {
+        self.mirror.as_ref()
     }
 
     /// Lag states of the expansion point, strip after strip.
@@ -244,43 +254,72 @@ impl LinearAero {
     }
 
     /// Only the rows α_in and α_g of [`LinearAero::evaluate`] (the targets of the lag states),
-    /// per strip, of a checked state.
-    pub(crate) fn lag_targets(&self, strips: &AeroStrips, state: &AeroState) -> Vec<[f64; 2]> {
-        let jig = strips.jig_positions();
-        let parts = self.blocks.iter().zip(&self.compact).zip(strips.strips());
-        parts
-            .enumerate()
-            .map(|(k, ((b, c), s))| {
-                let y = block_inputs(b, s, k, jig, state);
-                let mut o = c.targets_reference;
-                o.gemv(1.0, &c.targets, &y, 1.0);
-                [o[0], o[1]]
-            })
-            .collect()
-    }
-
-    /// The nodal loads and the lag targets [α_in, α_g] of [`LinearAero::evaluate`] alone, from
-    /// the compact rows (the same products, so the same numbers; `gemv` in place, as a
-    /// product of the by-value blocks would copy them first).
-    pub(crate) fn loads_and_targets(
+    /// per strip, of a checked state. On a mirror-symmetric state (`symmetric`) one strip of
+    /// each mirror pair is evaluated and its image has the same targets.
+    pub(crate) fn lag_targets(
         &self,
         strips: &AeroStrips,
         state: &AeroState,
-    ) -> (Vec<Vector6<f64>>, Vec<[f64; 2]>) {
+        symmetric: bool,
+    ) -> Vec<[f64; 2]> {
         let jig = strips.jig_positions();
-        let mut nodal = vec![Vector6::zeros(); self.nodes];
-        let mut targets = Vec::with_capacity(self.blocks.len());
+        let mirror = self.mirror.as_ref().filter(|_| symmetric);
+        let mut targets = vec![[0.0; 2]; self.blocks.len()];
         let parts = self.blocks.iter().zip(&self.compact).zip(strips.strips());
         for (k, ((b, c), s)) in parts.enumerate() {
+            if mirror.is_some_and(|m| !m.is_representative(k)) {
+                continue;
+            }
             let y = block_inputs(b, s, k, jig, state);
+            targets[k] = c.targets_at(&y);
+            if let Some(m) = mirror {
+                targets[m.image(k)] = targets[k];
+            }
+        }
+        targets
+    }
+
+    /// The nodal loads at the end of a time step, with the lag states advanced in the same
+    /// pass: per strip the targets [α_in, α_g] at the lags of `state`, `advance(k, targets)`
+    /// returns the new lags z′, and the loads are those at z′ (the targets do not depend on
+    /// the lags). Returns the loads and the targets. On a mirror-symmetric state (`symmetric`)
+    /// one strip of each mirror pair is evaluated; its image's loads are their mirror image
+    /// and its image has the same targets and new lags (the caller copies them).
+    pub(crate) fn loads_advancing_lags(
+        &self,
+        strips: &AeroStrips,
+        state: &AeroState,
+        symmetric: bool,
+        advance: &mut dyn FnMut(usize, [f64; 2]) -> [f64; 4],
+    ) -> (Vec<Vector6<f64>>, Vec<[f64; 2]>) {
+        let jig = strips.jig_positions();
+        let mirror = self.mirror.as_ref().filter(|_| symmetric);
+        let mut nodal = vec![Vector6::zeros(); self.nodes];
+        let mut targets = vec![[0.0; 2]; self.blocks.len()];
+        let parts = self.blocks.iter().zip(&self.compact).zip(strips.strips());
+        for (k, ((b, c), s)) in parts.enumerate() {
+            if mirror.is_some_and(|m| !m.is_representative(k)) {
+                continue;
+            }
+            let mut y = block_inputs(b, s, k, jig, state);
+            let t = c.targets_at(&y);
+            let lag = advance(k, t);
+            for (w, z) in lag.iter().enumerate() {
+                y[COL_LAG + w] = z - b.reference_lag[w];
+            }
+            // In place: a product of the by-value blocks would copy them first.
             let mut o = c.loads_reference;
             o.gemv(1.0, &c.loads, &y, 1.0);
+            targets[k] = t;
             for (j, &node) in b.nodes.iter().enumerate() {
                 nodal[node] += o.fixed_rows::<6>(6 * j);
             }
-            let mut t = c.targets_reference;
-            t.gemv(1.0, &c.targets, &y, 1.0);
-            targets.push([t[0], t[1]]);
+            if let Some(i) = mirror.map(|m| m.image(k)).filter(|&i| i != k) {
+                targets[i] = t;
+                for (j, &node) in self.blocks[i].nodes.iter().enumerate() {
+                    nodal[node] += mirror_node_load(&o.fixed_rows::<6>(6 * j).into_owned());
+                }
+            }
         }
         (nodal, targets)
     }
@@ -297,6 +336,13 @@ struct CompactBlock {
 }
 
 impl CompactBlock {
+    /// [α_in, α_g] at the inputs y.
+    fn targets_at(&self, y: &SVector<f64, COLS>) -> [f64; 2] {
+        let mut t = self.targets_reference;
+        t.gemv(1.0, &self.targets, y, 1.0);
+        [t[0], t[1]]
+    }
+
     fn new(b: &StripBlock) -> Self {
         let rows = [ROW_INCIDENCE, ROW_GUST_ANGLE];
         CompactBlock {

@@ -15,6 +15,7 @@
 pub mod downwash;
 pub mod gust;
 pub mod linear;
+pub mod linear_mirror;
 pub mod motion;
 pub mod strips;
 pub mod unsteady;
@@ -26,6 +27,7 @@ pub use gust::{
     GustSign, cs25_gradients, design_gust_velocity, eas_to_tas, reference_gust_velocity,
 };
 pub use linear::{DenseAeroOperator, LinearAero, StripBlock};
+pub use linear_mirror::StripMirror;
 pub use motion::{NodeAcceleration, NodeMotion, StripKinematics};
 pub use strips::{AeroStrip, AeroStrips, Attachment, ChordPoint, StripControl, StripError};
 pub use unsteady::{

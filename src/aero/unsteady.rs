@@ -300,10 +300,15 @@ impl StripAero {
     }
 
     /// Linear mode only: per strip the targets of its lag states, [α_in, α_g], as
-    /// [`StripAero::evaluate`] would give them (two rows of each strip block instead of all).
-    pub fn linear_lag_targets(&self, state: &AeroState) -> Result<Vec<[f64; 2]>, StripError> {
+    /// [`StripAero::evaluate`] would give them (two rows of each strip block instead of all);
+    /// `symmetric`: the state is mirror-symmetric, one strip of each mirror pair is evaluated.
+    pub fn linear_lag_targets(
+        &self,
+        state: &AeroState,
+        symmetric: bool,
+    ) -> Result<Vec<[f64; 2]>, StripError> {
         self.check(state)?;
-        Ok(self.linear.lag_targets(&self.strips, state))
+        Ok(self.linear.lag_targets(&self.strips, state, symmetric))
     }
 
     /// Nonlinear mode with the lag states advanced in the same pass: each strip is evaluated
@@ -349,14 +354,19 @@ impl StripAero {
         Ok(out)
     }
 
-    /// Linear mode only: the nodal loads and per strip [α_in, α_g] of
-    /// [`StripAero::evaluate`], without the other strip outputs.
-    pub fn linear_loads_and_targets(
+    /// Linear mode only: the nodal loads at the lags `advance` returns from each strip's
+    /// [α_in, α_g], with those targets ([`LinearAero::loads_advancing_lags`]); `symmetric`: the
+    /// state is mirror-symmetric, one strip of each mirror pair is evaluated.
+    pub fn linear_loads_advancing_lags(
         &self,
         state: &AeroState,
+        symmetric: bool,
+        advance: &mut dyn FnMut(usize, [f64; 2]) -> [f64; 4],
     ) -> Result<LoadsAndTargets, StripError> {
         self.check(state)?;
-        Ok(self.linear.loads_and_targets(&self.strips, state))
+        Ok(self
+            .linear
+            .loads_advancing_lags(&self.strips, state, symmetric, advance))
     }
 
     /// Strip loads as nodal 6-vectors and the lag-state rates.

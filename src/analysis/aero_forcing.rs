@@ -5,10 +5,9 @@
 use nalgebra::{Matrix6, Vector3};
 
 use super::aeroelastic::AeroelasticModel;
-use crate::aero::linear::{COL_LAG, ROW_LOADS};
 use crate::aero::{
-    AeroState, GustEncounter, KUSSNER, Kinematics as AeroKinematics, NodeMotion, StripError,
-    WAGNER, WingAngleHistory,
+    AeroState, GustDirection, GustEncounter, KUSSNER, Kinematics as AeroKinematics, NodeMotion,
+    StripError, WAGNER, WingAngleHistory,
 };
 use crate::structure::{
     DynamicState, ExternalLoads, Forcing, IterationCoefficients, Kinematics, NodalLoad,
@@ -43,6 +42,12 @@ pub struct AeroForcing<'a> {
     /// The wing's effective angle at the accepted instants (the delayed downwash at the tail),
     /// when the aircraft has the coupling.
     wing_angles: Option<WingAngleHistory>,
+    /// Linear runs: the flow velocities at the jig leading edges of the last time evaluated
+    /// (a function of time alone there, and a step evaluates its instant more than once).
+    linear_flow: std::cell::RefCell<Option<(f64, Vec<Vector3<f64>>)>>,
+    /// The step's states are mirror-symmetric and so is the flow (a vertical gust): the linear
+    /// strips evaluate one strip of each mirror pair.
+    symmetric: bool,
 }
 
 /// 6×6 blocks between model nodes.
@@ -77,6 +82,8 @@ impl<'a> AeroForcing<'a> {
             last: None,
             tangent_cache: None,
             wing_angles,
+            linear_flow: std::cell::RefCell::new(None),
+            symmetric: false,
         }
     }
 
@@ -142,20 +149,33 @@ impl<'a> AeroForcing<'a> {
         state: &DynamicState,
         f: impl FnOnce(&AeroState) -> Result<R, StripError>,
     ) -> Result<R, StripError> {
-        let (motions, accelerations) = self.system.node_motions(state, self.kinematics);
-        let gust = self.gust_velocities(&motions, state.time)?;
-        let rotations = match self.kinematics {
-            Kinematics::Linear => Some(self.system.node_rotation_vectors(state)),
-            Kinematics::Nonlinear => None,
+        let (motions, accelerations, rotations) = match self.kinematics {
+            Kinematics::Linear => {
+                let (m, a, r) = self.system.linear_strip_motions(state);
+                (m, a, Some(r))
+            }
+            Kinematics::Nonlinear => {
+                let (m, a) = self.system.node_motions(state, self.kinematics);
+                (m, a, None)
+            }
         };
-        f(&AeroState {
+        let mut linear_flow = self.linear_flow.borrow_mut();
+        let gust = match (self.kinematics, linear_flow.take()) {
+            (Kinematics::Linear, Some((time, v))) if time == state.time => v,
+            _ => self.gust_velocities(&motions, state.time)?,
+        };
+        let result = f(&AeroState {
             nodes: &motions,
             accelerations: Some(&accelerations),
             lag: &self.lag,
             gust: &gust,
             controls: &self.controls,
             rotation_vectors: rotations.as_deref(),
-        })
+        });
+        if self.kinematics == Kinematics::Linear {
+            *linear_flow = Some((state.time, gust));
+        }
+        result
     }
 
     /// Flow velocities at the strips' leading edges (jig positions in linear runs): the gust,
@@ -193,10 +213,34 @@ impl<'a> AeroForcing<'a> {
     /// the strip blocks alone (no loads), for a state accepted without being evaluated.
     fn linear_lags(&self, state: &DynamicState, h: f64) -> Result<LagStep, StripError> {
         let aero = &self.system.aero;
-        let targets = self.with_probe(state, |probe| aero.linear_lag_targets(probe))?;
+        let targets = self.with_probe(state, |probe| {
+            aero.linear_lag_targets(probe, self.symmetric)
+        })?;
         let speeds = aero.linear().blocks().iter().map(|b| b.reference_airspeed);
-        let (lag, rate) = self.advance_lags(targets.iter().copied().zip(speeds), h);
+        let (mut lag, mut rate) = self.advance_lags(targets.iter().copied().zip(speeds), h);
+        self.mirror_lags(&mut lag, &mut rate);
         Ok((lag, rate, targets))
+    }
+
+    /// Linear runs on a mirror-symmetric state: the lag states and rates of every image strip
+    /// are those of its partner, which alone was evaluated.
+    fn mirror_lags(&self, lag: &mut [f64], rate: &mut [f64]) {
+        let Some(m) = self
+            .system
+            .aero
+            .linear()
+            .mirror()
+            .filter(|_| self.symmetric)
+        else {
+            return;
+        };
+        for k in 0..lag.len() / 4 {
+            if !m.is_representative(k) {
+                let (i, j) = (4 * k, 4 * m.image(k));
+                lag.copy_within(j..j + 4, i);
+                rate.copy_within(j..j + 4, i);
+            }
+        }
     }
 
     /// Nodal strip loads, the lag states at the end of a step of size h, and their rates.
@@ -225,22 +269,18 @@ impl<'a> AeroForcing<'a> {
                 targets,
             });
         }
-        let (mut nodal, targets) =
-            self.with_probe(state, |probe| aero.linear_loads_and_targets(probe))?;
-        let speeds = aero.linear().blocks().iter().map(|b| b.reference_airspeed);
-        let (lag, rate) = self.advance_lags(targets.iter().copied().zip(speeds), h);
-        // The linear loads are affine in the lag states: add their columns times the change.
-        for (k, block) in aero.linear().blocks().iter().enumerate() {
-            let m = &block.matrix;
-            for (j, &node) in block.nodes.iter().enumerate() {
-                for (i, f) in nodal[node].iter_mut().enumerate() {
-                    let row = ROW_LOADS + 6 * j + i;
-                    *f += (0..4)
-                        .map(|w| m[(row, COL_LAG + w)] * (lag[4 * k + w] - self.lag[4 * k + w]))
-                        .sum::<f64>();
-                }
-            }
-        }
+        let (mut lag, mut rate) = (self.lag.clone(), vec![0.0; self.lag.len()]);
+        let blocks = aero.linear().blocks();
+        let (nodal, targets) = self.with_probe(state, |probe| {
+            aero.linear_loads_advancing_lags(probe, self.symmetric, &mut |k, target| {
+                let speed = blocks[k].reference_airspeed;
+                let (l, r) = self.advance_strip(k, target, speed, h);
+                lag[4 * k..4 * k + 4].copy_from_slice(&l);
+                rate[4 * k..4 * k + 4].copy_from_slice(&r);
+                l
+            })
+        })?;
+        self.mirror_lags(&mut lag, &mut rate);
         Ok(StripStep {
             nodal,
             lag,
@@ -270,6 +310,11 @@ impl Forcing for AeroForcing<'_> {
         c: IterationCoefficients,
     ) -> ExternalLoads {
         self.step = c.step;
+        self.symmetric = c.mirror_symmetric
+            && self
+                .gust
+                .as_ref()
+                .is_none_or(|g| g.profile().direction() == GustDirection::Vertical);
         let mut case = self.system.gravity();
         self.last = None;
         match self.evaluate_step(state, c.step) {

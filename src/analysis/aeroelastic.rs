@@ -4,7 +4,7 @@
 
 use std::sync::Arc;
 
-use nalgebra::{Matrix6, Vector3};
+use nalgebra::{Matrix3, Matrix6, Vector3};
 
 use crate::aero::linear::{
     COL_ACCELERATION, COL_CONTROL, COL_DISPLACEMENT, COL_LAG, COL_VELOCITY, ROW_INCIDENCE,
@@ -218,6 +218,28 @@ impl AeroelasticModel {
         state: &DynamicState,
         kinematics: Kinematics,
     ) -> (Vec<NodeMotion>, Vec<NodeAcceleration>) {
+        self.motions(state, kinematics, true)
+    }
+
+    /// The inputs of the linear strips of a linear-kinematics state: the node motions at the
+    /// jig orientation (`r` = I) and beside them the rotation vectors, which the linear strips
+    /// take instead of log R (no exponential map per node).
+    pub fn linear_strip_motions(
+        &self,
+        state: &DynamicState,
+    ) -> (Vec<NodeMotion>, Vec<NodeAcceleration>, Vec<Vector3<f64>>) {
+        let (motions, accelerations) = self.motions(state, Kinematics::Linear, false);
+        (motions, accelerations, self.node_rotation_vectors(state))
+    }
+
+    /// [`Self::node_motions`]; with linear kinematics and `orient` false, every `r` is the
+    /// identity.
+    fn motions(
+        &self,
+        state: &DynamicState,
+        kinematics: Kinematics,
+        orient: bool,
+    ) -> (Vec<NodeMotion>, Vec<NodeAcceleration>) {
         let s = &self.structure.linear;
         let at_rest = |x| {
             (
@@ -241,7 +263,8 @@ impl AeroelasticModel {
                     let r = state.configuration.nodes[node].r;
                     (r, r * w, r * al)
                 }
-                Kinematics::Linear => (exp_map(&state.rotations[b]), w, al),
+                Kinematics::Linear if orient => (exp_map(&state.rotations[b]), w, al),
+                Kinematics::Linear => (Matrix3::identity(), w, al),
             };
             let x = state.configuration.nodes[node].x;
             (

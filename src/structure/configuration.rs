@@ -76,12 +76,24 @@ impl Configuration {
         s: &LinearStructure,
         node: usize,
     ) -> Option<(usize, Matrix6<f64>, Option<Vector3<f64>>)> {
+        self.link_offset(s, node).map(|(first, r)| {
+            let b = r.map_or(Matrix6::identity(), |r| super::constraints::rigid_link(&r));
+            (first, b, r)
+        })
+    }
+
+    /// The first independent DOF of a node and, for a slave, its current offset r from the
+    /// master ([`Configuration::link`] without the matrix).
+    pub fn link_offset(
+        &self,
+        s: &LinearStructure,
+        node: usize,
+    ) -> Option<(usize, Option<Vector3<f64>>)> {
         match &s.dofs.nodes[node] {
-            NodeDofs::Independent(first) => Some((*first, Matrix6::identity(), None)),
+            NodeDofs::Independent(first) => Some((*first, None)),
             NodeDofs::Slave { first, .. } => {
                 let m = s.dofs.owners[first / 6];
-                let r = self.nodes[node].x - self.nodes[m].x;
-                Some((*first, super::constraints::rigid_link(&r), Some(r)))
+                Some((*first, Some(self.nodes[node].x - self.nodes[m].x)))
             }
             NodeDofs::Fixed => None,
         }

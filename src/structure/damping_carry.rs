@@ -70,16 +70,16 @@ pub struct CarriedDamping {
 }
 
 impl CarriedDamping {
-    /// The images of `state`: carried if it is the state they were carried to, else products
-    /// by `c`.
-    pub fn images(&self, c: &dyn Fn(&[f64]) -> Vec<f64>, state: &DynamicState) -> DampingImages {
-        match &self.carried {
+    /// The images of `state`, taken out: carried if it is the state they were carried to, else
+    /// products by `c`.
+    pub fn take(&mut self, c: &dyn Fn(&[f64]) -> Vec<f64>, state: &DynamicState) -> DampingImages {
+        match self.carried.take() {
             Some((key, images))
                 if key.velocity == state.velocity
                     && key.algorithmic == state.algorithmic_acceleration
                     && key.acceleration == state.acceleration =>
             {
-                images.clone()
+                images
             }
             _ => DampingImages::exact(c, state),
         }

@@ -46,8 +46,11 @@ fn contracting_in_time(norms: [f64; 2], target: f64, it: usize) -> bool {
 }
 
 /// Linear runs with affine forcing accept one exact correction per step without evaluating the
-/// corrected state, and evaluate it (the residual check) on every this many steps.
-const LINEAR_CHECK_STEPS: usize = 16;
+/// corrected state, and evaluate it (the residual check, which also restarts the carried
+/// damping images from exact products) on every this many steps. The carried recursion is
+/// stable (|λ| = ρ∞ < 1): on the GBJ paper gust the peak RBM moved by 7e-17 relative between
+/// checks every 16 and every 64 steps, and a check costs about two plain steps.
+const LINEAR_CHECK_STEPS: usize = 64;
 
 /// How the first iterate of a step is guessed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -148,6 +151,12 @@ impl<'a> TransientSolver<'a> {
                 .borrow()
                 .as_ref()
                 .is_some_and(|f| f.is_mirrored())
+    }
+
+    /// Whether the run works in the symmetric subspace (a mirror-symmetric structure it has not
+    /// left), so that its states are mirror-symmetric.
+    fn in_symmetric_subspace(&self) -> bool {
+        self.mirror.is_some() && !self.mirror_left.get()
     }
 
     /// C·v of linear kinematics: in the symmetric subspace while the run solves there.
@@ -266,7 +275,7 @@ impl<'a> TransientSolver<'a> {
         // … and then the damping forces are carried: C·Θ_pred and C·v_pred without a product.
         let carry = self.damping.filter(|_| exact_correction).map(|d| {
             let product = |v: &[f64]| self.linear_damping_force(d, v);
-            let images = self.carried.borrow().images(&product, state);
+            let images = self.carried.borrow_mut().take(&product, state);
             let c_theta = images.predicted_increment(&sc, h);
             let c_velocity = images.advance(&sc, h, &c_theta).velocity;
             (images, c_theta, c_velocity)
@@ -302,6 +311,7 @@ impl<'a> TransientSolver<'a> {
                     beta_p,
                     gamma_p,
                     tangent: refactor,
+                    mirror_symmetric: self.in_symmetric_subspace(),
                 };
                 let loads = forcing.loads(state, &next, c);
                 let coefficients = refactor.then_some((beta_p, gamma_p, lambdas.as_slice()));
@@ -369,7 +379,8 @@ impl<'a> TransientSolver<'a> {
             if let Some(m) = self.mirror.as_ref().filter(|_| mirrored) {
                 m.subspace.project(&mut theta);
             }
-            if !next.configuration.is_finite() {
+            // Θ holds every independent position and rotation change (slaves follow them).
+            if !theta.iter().all(|t| t.is_finite()) {
                 return Err(fail(FailureReason::NotFinite));
             }
             if exact_correction && it == 1 {

@@ -23,6 +23,7 @@ impl TransientSolver<'_> {
             beta_p: 0.0,
             gamma_p: 0.0,
             tangent: false,
+            mirror_symmetric: self.in_symmetric_subspace(),
         };
         let loads = forcing.loads(&state, &state, at_rest);
         let DynamicResidual {

@@ -6,15 +6,15 @@
 
 use std::sync::Arc;
 
-use faer::linalg::solvers::Solve;
-use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
 use nalgebra::{Matrix6, SMatrix, Vector3, Vector6};
 
 use super::StructureError;
 use super::assembly::LinearStructure;
 use super::configuration::Configuration;
+use super::constraints::rigid_link;
 use super::corotational::CoRotationalBeam;
 use super::mirror_subspace::SymmetricSubspace;
+use super::sparse_lu::{SparseLu, SymbolicFactor};
 use super::sparse_pattern::BlockPattern;
 use super::statics::NodalLoad;
 
@@ -93,7 +93,7 @@ pub struct NonlinearStructure {
     pub linear: LinearStructure,
     pub elements: Vec<CoRotationalBeam>,
     pattern: BlockPattern,
-    symbolic_lu: SymbolicLu<usize>,
+    symbolic_lu: SymbolicFactor,
     /// The symmetric half of the DOF space, for a mirror-symmetric structure.
     mirror: Option<Arc<SymmetricSubspace>>,
 }
@@ -131,8 +131,9 @@ impl NonlinearStructure {
         }
         blocks.extend((0..linear.dofs.owners.len()).map(|b| (6 * b, 6 * b)));
         let pattern = BlockPattern::new(linear.dof_count(), blocks)?;
-        let symbolic_lu = SymbolicLu::try_new(pattern.symbolic().as_ref())
-            .map_err(|e| StructureError::Assembly(format!("{e:?}")))?;
+        let symbolic_lu = SymbolicFactor::new(pattern.symbolic().as_ref()).ok_or_else(|| {
+            StructureError::Assembly("symbolic LU of the tangent pattern failed".into())
+        })?;
         let mirror = SymmetricSubspace::new(&linear, pattern.symbolic()).map(Arc::new);
         Ok(NonlinearStructure {
             linear,
@@ -298,15 +299,20 @@ impl NonlinearStructure {
         // Map node residuals and load stiffness to the independent DOFs.
         let mut residual = vec![0.0; s.dof_count()];
         for n in 0..nn {
-            let Some((first, b, offset)) = config.link(s, n) else {
+            let Some((first, offset)) = config.link_offset(s, n) else {
                 continue;
             };
-            let r = b.transpose() * node_res[n];
-            for i in 0..6 {
-                residual[first + i] += r[i];
+            // Bᵀ·[f; m] = [f; m + r × f] without forming B.
+            let f = &node_res[n];
+            let force = Vector3::new(f[0], f[1], f[2]);
+            let arm = offset.map_or(Vector3::zeros(), |r| r.cross(&force));
+            for i in 0..3 {
+                residual[first + i] += f[i];
+                residual[first + 3 + i] += f[3 + i] + arm[i];
             }
             if let Some(t) = tangent.as_mut() {
                 if let Some(k) = &node_k[n] {
+                    let b = offset.map_or(Matrix6::identity(), |r| rigid_link(&r));
                     self.pattern.add(t, first, first, &(b.transpose() * k * b));
                 }
                 if let Some(r) = offset {
@@ -328,17 +334,9 @@ impl NonlinearStructure {
     }
 
     /// Factorises tangent values of the pattern (symbolic analysis reused).
-    pub fn factorize(&self, values: Vec<f64>) -> Option<Lu<usize, f64>> {
+    pub fn factorize(&self, values: Vec<f64>) -> Option<SparseLu> {
         let m = self.pattern.matrix(values);
-        Lu::try_new_with_symbolic(self.symbolic_lu.clone(), m.as_ref()).ok()
-    }
-
-    /// Solves K·x = b with a factorisation; `None` if the solution is not finite.
-    pub fn solve(lu: &Lu<usize, f64>, b: &[f64]) -> Option<Vec<f64>> {
-        let mut rhs = faer::Mat::<f64>::from_fn(b.len(), 1, |i, _| b[i]);
-        lu.solve_in_place(rhs.as_mut());
-        let x: Vec<f64> = (0..b.len()).map(|i| rhs[(i, 0)]).collect();
-        x.iter().all(|v| v.is_finite()).then_some(x)
+        self.symbolic_lu.factorize(m.as_ref())
     }
 
     /// Static equilibrium under the load case at λ = 1, with adaptive load stepping.
@@ -414,7 +412,7 @@ impl NonlinearStructure {
                 .factorize(values)
                 .ok_or(FailureReason::SingularTangent)?;
             let neg: Vec<f64> = lin.residual.iter().map(|r| -r).collect();
-            let dq = Self::solve(&lu, &neg).ok_or(FailureReason::SingularTangent)?;
+            let dq = lu.solve(&neg).ok_or(FailureReason::SingularTangent)?;
             config.update(&self.linear, &dq);
             if !config.is_finite() {
                 return Err(FailureReason::NotFinite);

@@ -157,6 +157,10 @@ pub struct IterationCoefficients {
     pub gamma_p: f64,
     /// Whether the iteration matrix is being rebuilt (the tangent is wanted).
     pub tangent: bool,
+    /// The state is mirror-symmetric about the x–z plane (the solver works in the symmetric
+    /// subspace): a forcing whose loads are symmetric for symmetric inputs may evaluate one
+    /// side and mirror it.
+    pub mirror_symmetric: bool,
 }
 
 /// What loads a structure in time: evaluated at every Newton iterate of a step, told when the
