@@ -87,7 +87,7 @@ fn input_signs() -> SVector<f64, COLS> {
         p[COL_GUST + i] = VECTOR[i];
     }
     // Lag states and the control deflection are scalars.
-    debug_assert!(COL_LAG + 4 == COL_GUST && COL_GUST + 3 == COL_CONTROL);
+    const { assert!(COL_LAG + 4 == COL_GUST && COL_GUST + 3 == COL_CONTROL) };
     p
 }
 
@@ -101,7 +101,7 @@ fn output_signs() -> SVector<f64, ROWS> {
         p[ROW_MOMENT + i] = PSEUDO[i];
     }
     // Lag rates and the scalar outputs (lifts, angles) keep their sign.
-    debug_assert!(ROW_LAG + 4 == ROW_FORCE);
+    const { assert!(ROW_LAG + 4 == ROW_FORCE) };
     p
 }
 
