@@ -45,8 +45,8 @@ pub struct AeroForcing<'a> {
     /// Linear runs: the flow velocities at the jig leading edges of the last time evaluated
     /// (a function of time alone there, and a step evaluates its instant more than once).
     linear_flow: std::cell::RefCell<Option<(f64, Vec<Vector3<f64>>)>>,
-    /// The step's states are mirror-symmetric and so is the flow (a vertical gust): the linear
-    /// strips evaluate one strip of each mirror pair.
+    /// Linear runs: the step's states are mirror-symmetric and so is the flow (a vertical
+    /// gust), so the linear strips evaluate one strip of each mirror pair.
     symmetric: bool,
 }
 
@@ -243,43 +243,37 @@ impl<'a> AeroForcing<'a> {
         }
     }
 
-    /// Nodal strip loads, the lag states at the end of a step of size h, and their rates.
+    /// Nodal strip loads, the lag states at the end of a step of size h, and their rates: one
+    /// pass per strip, the loads at the advanced lags (affine in them at fixed kinematics).
     fn evaluate_step(&self, state: &DynamicState, h: f64) -> Result<StripStep, StripError> {
         let aero = &self.system.aero;
-        if self.kinematics == Kinematics::Nonlinear {
-            // One pass: the loads at the advanced lags (affine in them at fixed kinematics).
-            let (mut lag, mut rate) = (self.lag.clone(), vec![0.0; self.lag.len()]);
-            let mut targets = vec![[0.0; 2]; aero.strips().len()];
-            let nodal = self
-                .with_probe(state, |probe| {
+        let (mut lag, mut rate) = (self.lag.clone(), vec![0.0; self.lag.len()]);
+        let mut advance = |k: usize, target: [f64; 2], airspeed: f64| {
+            let (l, r) = self.advance_strip(k, target, airspeed, h);
+            lag[4 * k..4 * k + 4].copy_from_slice(&l);
+            rate[4 * k..4 * k + 4].copy_from_slice(&r);
+            l
+        };
+        let (nodal, targets) = match self.kinematics {
+            Kinematics::Nonlinear => {
+                let mut targets = vec![[0.0; 2]; aero.strips().len()];
+                let loads = self.with_probe(state, |probe| {
                     aero.evaluate_advancing_lags(probe, &mut |k, strip| {
-                        let target = [strip.incidence, strip.gust_angle];
-                        targets[k] = target;
-                        let (l, r) = self.advance_strip(k, target, strip.airspeed, h);
-                        lag[4 * k..4 * k + 4].copy_from_slice(&l);
-                        rate[4 * k..4 * k + 4].copy_from_slice(&r);
-                        l
+                        targets[k] = [strip.incidence, strip.gust_angle];
+                        advance(k, targets[k], strip.airspeed)
+                    })
+                })?;
+                (loads.nodal, targets)
+            }
+            Kinematics::Linear => {
+                let blocks = aero.linear().blocks();
+                self.with_probe(state, |probe| {
+                    aero.linear_loads_advancing_lags(probe, self.symmetric, &mut |k, target| {
+                        advance(k, target, blocks[k].reference_airspeed)
                     })
                 })?
-                .nodal;
-            return Ok(StripStep {
-                nodal,
-                lag,
-                rate,
-                targets,
-            });
-        }
-        let (mut lag, mut rate) = (self.lag.clone(), vec![0.0; self.lag.len()]);
-        let blocks = aero.linear().blocks();
-        let (nodal, targets) = self.with_probe(state, |probe| {
-            aero.linear_loads_advancing_lags(probe, self.symmetric, &mut |k, target| {
-                let speed = blocks[k].reference_airspeed;
-                let (l, r) = self.advance_strip(k, target, speed, h);
-                lag[4 * k..4 * k + 4].copy_from_slice(&l);
-                rate[4 * k..4 * k + 4].copy_from_slice(&r);
-                l
-            })
-        })?;
+            }
+        };
         self.mirror_lags(&mut lag, &mut rate);
         Ok(StripStep {
             nodal,
@@ -310,7 +304,8 @@ impl Forcing for AeroForcing<'_> {
         c: IterationCoefficients,
     ) -> ExternalLoads {
         self.step = c.step;
-        self.symmetric = c.mirror_symmetric
+        self.symmetric = self.kinematics == Kinematics::Linear
+            && c.mirror_symmetric
             && self
                 .gust
                 .as_ref()
