@@ -65,8 +65,8 @@ fn runs(direction: GustDirection, kinematics: Kinematics) -> (GustResponse, Gust
 }
 
 /// The symmetric half of a symmetric gust is the full model's answer: the two differ only by
-/// the round-off the full solve leaves in the antisymmetric half (3e-12 of the largest load
-/// on this machine; 1e-10 allowed).
+/// the round-off the full solve leaves in the antisymmetric half (3e-13 linear, 9e-13
+/// nonlinear of the largest load on this machine; 1e-10 allowed).
 #[test]
 fn vertical_gust_in_the_symmetric_half_equals_the_full_model() {
     for kinematics in [Kinematics::Linear, Kinematics::Nonlinear] {
