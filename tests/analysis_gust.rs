@@ -193,7 +193,9 @@ fn huge_gust_ends_with_a_reason_or_finite_results() {
 /// increment grows, absolutely and relative to the peak, at the down-gust negative peak and at
 /// both rebound peaks (up-gust minimum, down-gust maximum). At the up-gust positive peak Δ
 /// changes sign (−0.1 % → +0.09 %: the static stiffening of the bent wing, NL above L, overtakes
-/// the dynamic reduction) with about the same magnitude, printed and not asserted.
+/// the dynamic reduction) with about the same magnitude; relative to the peak it still grows
+/// there, and the largest instantaneous difference of the two histories at least doubles in
+/// both gusts.
 #[test]
 fn softer_wing_increases_the_nonlinear_increment() {
     use flexloads::study::{Parameter, apply};
@@ -211,9 +213,21 @@ fn softer_wing_increases_the_nonlinear_increment() {
         };
         // Per gust: (|Δ|, |Δ|/|peak|) of the maximum, then of the minimum.
         let mut row = Vec::new();
+        let mut apart = Vec::new();
         for sign in [GustSign::Up, GustSign::Down] {
-            let [l, n] = [0, 1].map(|k| {
-                let r = run(&s, k, 24.05, sign, 10.0 / 140.0 + 1.5);
+            let runs = [0, 1].map(|k| run(&s, k, 24.05, sign, 10.0 / 140.0 + 1.5));
+            // The largest instantaneous difference of the two root bending histories.
+            let (hl, hn) = (
+                history(&runs[0], "wing_root_right"),
+                history(&runs[1], "wing_root_right"),
+            );
+            apart.push(
+                hl.iter()
+                    .zip(hn)
+                    .map(|(a, b)| (b - a).abs())
+                    .fold(0.0, f64::max),
+            );
+            let [l, n] = runs.map(|r| {
                 r.peaks
                     .iter()
                     .find(|p| p.name == "wing_root_right")
@@ -234,8 +248,13 @@ fn softer_wing_increases_the_nonlinear_increment() {
                 row.push(((peak_n - peak_l).abs(), ((peak_n - peak_l) / peak_l).abs()));
             }
         }
-        deltas.push(row);
+        println!(
+            "Î11 {i11}: max_t |M_NL − M_L| up {:.4e}, down {:.4e}",
+            apart[0], apart[1]
+        );
+        deltas.push((row, apart));
     }
+    let (stiff, soft) = (&deltas[0], &deltas[1]);
     // Rows: up max, up min, down max, down min.
     for (peak, name) in [
         (1, "up-gust minimum"),
@@ -243,8 +262,18 @@ fn softer_wing_increases_the_nonlinear_increment() {
         (3, "down-gust minimum"),
     ] {
         assert!(
-            deltas[1][peak].0 > deltas[0][peak].0 && deltas[1][peak].1 > deltas[0][peak].1,
+            soft.0[peak].0 > stiff.0[peak].0 && soft.0[peak].1 > stiff.0[peak].1,
             "{name}: |Δ| grows as the wing softens: {deltas:?}"
+        );
+    }
+    // Relative to its peak, Δ grows at the up-gust maximum too.
+    assert!(soft.0[0].1 > stiff.0[0].1, "up-gust maximum: {deltas:?}");
+    // Along the whole history the two runs part further on the softer wing (paper gust:
+    // 1.0e4 → 3.1e4 N·m up, 5.9e3 → 1.9e4 N·m down at h = 2.5 ms).
+    for (gust, name) in [(0, "up"), (1, "down")] {
+        assert!(
+            soft.1[gust] > 2.0 * stiff.1[gust],
+            "{name} gust: the histories part more on the softer wing: {deltas:?}"
         );
     }
 }
