@@ -1,6 +1,7 @@
 //! The symmetric half of the DOF space (structure::mirror_subspace): a vertical gust on the
-//! mirror-symmetric GBJ solved there gives the full model's loads, and a lateral gust, whose
-//! loads are not symmetric, falls back to full solves and still gives them.
+//! mirror-symmetric GBJ solved there (linear strips: one of each mirror pair evaluated) gives
+//! the full model's loads, and a lateral gust, whose loads are not symmetric, falls back to
+//! full solves and still gives them.
 
 mod common;
 
@@ -51,6 +52,8 @@ fn assert_same_loads(half: &GustResponse, full: &GustResponse, tolerance: f64) {
 fn runs(direction: GustDirection, kinematics: Kinematics) -> (GustResponse, GustResponse) {
     let model = gbj(1).validate().expect("GBJ");
     let system = common::gbj_aeroelastic(&model, 1.0);
+    // The linear strips of the half evaluate one strip of each mirror pair.
+    assert!(system.strips_mirror_the_structure());
     let t = trim(&system, kinematics, &TrimOptions::default()).expect("trim");
     let profile = GustProfile::new(24.05, 15.24, direction, GustSign::Up).expect("gust");
     let gust = GustEncounter::new(profile, 140.0, -10.0).expect("encounter");

@@ -48,6 +48,8 @@ pub struct AeroForcing<'a> {
     /// Linear runs: the step's states are mirror-symmetric and so is the flow (a vertical
     /// gust), so the linear strips evaluate one strip of each mirror pair.
     symmetric: bool,
+    /// The strips' mirror pairs sit on mirror-image nodes of the structure.
+    strips_mirror: bool,
 }
 
 /// 6×6 blocks between model nodes.
@@ -84,6 +86,7 @@ impl<'a> AeroForcing<'a> {
             wing_angles,
             linear_flow: std::cell::RefCell::new(None),
             symmetric: false,
+            strips_mirror: kinematics == Kinematics::Linear && system.strips_mirror_the_structure(),
         }
     }
 
@@ -304,7 +307,7 @@ impl Forcing for AeroForcing<'_> {
         c: IterationCoefficients,
     ) -> ExternalLoads {
         self.step = c.step;
-        self.symmetric = self.kinematics == Kinematics::Linear
+        self.symmetric = self.strips_mirror
             && c.mirror_symmetric
             && self
                 .gust

@@ -18,7 +18,7 @@ use crate::aero::{
 use crate::model::ValidatedModel;
 use crate::structure::{
     Configuration, DynamicState, IterationCoefficients, Kinematics, LinearStructure, LoadCase,
-    ModalAnalysis, ModalDamping, NodeDofs, NonlinearStructure, StructureError, exp_map,
+    MirrorMap, ModalAnalysis, ModalDamping, NodeDofs, NonlinearStructure, StructureError, exp_map,
 };
 
 pub use super::aero_forcing::AeroForcing;
@@ -156,6 +156,27 @@ impl AeroelasticModel {
         })
     }
 
+    /// Whether the linear strips' mirror pairs attach to mirror-image nodes of the structure,
+    /// end for end, so that a mirror-symmetric state gives each image strip its partner's
+    /// mirrored inputs (the strip blocks alone show that the attachment points mirror, not
+    /// which of two coincident centre-line nodes carries a strip).
+    pub fn strips_mirror_the_structure(&self) -> bool {
+        let linear = self.aero.linear();
+        let (Some(pairs), Some(map)) = (linear.mirror(), MirrorMap::of(&self.structure.linear))
+        else {
+            return false;
+        };
+        let blocks = linear.blocks();
+        blocks.iter().enumerate().all(|(k, b)| {
+            let image = &blocks[pairs.image(k)];
+            pairs.image(k) == k
+                || b.nodes
+                    .iter()
+                    .zip(&image.nodes)
+                    .all(|(&n, &m)| map.mirror[n] == m)
+        })
+    }
+
     /// Number of control (trim) variables.
     pub fn control_count(&self) -> usize {
         self.aero.strips().controls().len()
@@ -285,9 +306,15 @@ impl AeroelasticModel {
                 NodeDofs::Fixed => at_rest(state.configuration.nodes[i].x),
                 NodeDofs::Independent(first) => block(first / 6, i),
                 NodeDofs::Slave { first, .. } => {
-                    let (m, ma) = block(first / 6, s.dofs.owners[first / 6]);
+                    let master = s.dofs.owners[first / 6];
+                    let (m, ma) = block(first / 6, master);
                     let x = state.configuration.nodes[i].x;
-                    let d = x - m.x;
+                    // Linear kinematics: the jig lever, so the slave's motion stays first
+                    // order (the linear link u_s = u_m + θ_m × r₀).
+                    let d = match kinematics {
+                        Kinematics::Nonlinear => x - m.x,
+                        Kinematics::Linear => s.positions[i] - s.positions[master],
+                    };
                     let w = m.omega;
                     (
                         NodeMotion {
