@@ -48,7 +48,7 @@ fn contracting_in_time(norms: [f64; 2], target: f64, it: usize) -> bool {
 /// Linear runs with affine forcing accept one exact correction per step without evaluating the
 /// corrected state, and evaluate it (the residual check, which also restarts the carried
 /// damping images from exact products) on every this many steps. The carried recursion is
-/// stable (|λ| = ρ∞ < 1): on the GBJ paper gust the peak RBM moved by 7e-17 relative between
+/// stable (|λ| = ρ∞ < 1): on the GBJ paper gust the peak RBM moved by 7e-14 relative between
 /// checks every 16 and every 64 steps, and a check costs about two plain steps.
 const LINEAR_CHECK_STEPS: usize = 64;
 
