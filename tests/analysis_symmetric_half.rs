@@ -68,7 +68,7 @@ fn runs(direction: GustDirection, kinematics: Kinematics) -> (GustResponse, Gust
 }
 
 /// The symmetric half of a symmetric gust is the full model's answer: the two differ only by
-/// the round-off the full solve leaves in the antisymmetric half (3e-13 linear, 9e-13
+/// the round-off the full solve leaves in the antisymmetric half (2e-13 linear, 3e-12
 /// nonlinear of the largest load on this machine; 1e-10 allowed).
 #[test]
 fn vertical_gust_in_the_symmetric_half_equals_the_full_model() {
