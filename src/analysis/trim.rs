@@ -446,8 +446,8 @@ fn trim_about(
         let lu = s.factorize(t).ok_or(TrimError::Singular("tangent"))?;
         let neg_r: Vec<f64> = r.iter().map(|x| -x).collect();
         let neg_g: Vec<f64> = g.iter().map(|x| -x).collect();
-        let x1 = lu.solve(&neg_r).ok_or(TrimError::Singular("solve"))?;
-        let x2 = lu.solve(&neg_g).ok_or(TrimError::Singular("solve"))?;
+        let x1 = NonlinearStructure::solve(&lu, &neg_r).ok_or(TrimError::Singular("solve"))?;
+        let x2 = NonlinearStructure::solve(&lu, &neg_g).ok_or(TrimError::Singular("solve"))?;
         let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
         let denominator = dot(&k_row, &x2) + gz;
         if denominator == 0.0 || !denominator.is_finite() {

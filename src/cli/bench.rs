@@ -208,7 +208,7 @@ fn structure(args: &BenchArgs) -> Result<ExitCode, CliError> {
             let lu = s
                 .factorize(values)
                 .ok_or_else(|| CliError::Bench("singular tangent".into()))?;
-            std::hint::black_box(lu.solve(&lin.residual));
+            std::hint::black_box(NonlinearStructure::solve(&lu, &lin.residual));
         }
         let newton_iteration_us = start.elapsed().as_secs_f64() * 1e6 / repeats as f64;
         let one = |t: f64| if t > 0.0 { 0.0 } else { 1.0 };

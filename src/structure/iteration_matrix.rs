@@ -9,6 +9,7 @@
 //! z = H·L·A⁻¹·b, and γ′·C·δ = Lᵀ·z comes with it.
 
 use faer::linalg::solvers::Solve;
+use faer::sparse::linalg::solvers::Lu;
 use faer::{Accum, Mat, MatRef, Par};
 
 use std::sync::Arc;
@@ -16,7 +17,6 @@ use std::sync::Arc;
 use super::damping::{MassFactor, ModalDamping, RestrictedDamping};
 use super::mirror_subspace::SymmetricSubspace;
 use super::nonlinear::NonlinearStructure;
-use super::sparse_lu::SparseLu;
 
 /// A Newton correction δ = S⁻¹·b.
 pub struct Correction {
@@ -30,7 +30,7 @@ pub struct Correction {
 
 /// The damped iteration matrix S = A + γ′·Lᵀ·G·L in Woodbury form.
 pub struct DampedFactor {
-    lu: SparseLu,
+    lu: Lu<usize, f64>,
     mass: MassFactor,
     /// H = (I + γ′·G·W)⁻¹·γ′·G with W = L·A⁻¹·Lᵀ (r × r).
     capacitance: Mat<f64>,
@@ -40,7 +40,7 @@ pub struct DampedFactor {
 /// A factorised iteration matrix.
 pub enum IterationFactor {
     /// Sparse LU of the tangent (symbolic analysis shared with the structure).
-    Sparse(Box<SparseLu>),
+    Sparse(Box<Lu<usize, f64>>),
     /// The tangent plus γ′·C (linear kinematics with damping).
     Damped(Box<DampedFactor>),
     /// A factor of Qᵀ·S·Q in the symmetric subspace Q of a mirror-symmetric problem.
@@ -52,7 +52,12 @@ pub enum IterationFactor {
 
 impl DampedFactor {
     /// W = L·A⁻¹·Lᵀ by r sparse solves with the LU of A, then H = (I + γ′·G·W)⁻¹·γ′·G.
-    fn new(lu: SparseLu, mass: MassFactor, core: MatRef<'_, f64>, gamma_p: f64) -> Option<Self> {
+    fn new(
+        lu: Lu<usize, f64>,
+        mass: MassFactor,
+        core: MatRef<'_, f64>,
+        gamma_p: f64,
+    ) -> Option<Self> {
         let r = mass.rank();
         let mut a_inv_lt = mass.transpose_dense();
         lu.solve_in_place(a_inv_lt.as_mut());
@@ -142,7 +147,9 @@ impl IterationFactor {
             outside: 0.0,
         };
         match self {
-            IterationFactor::Sparse(lu) => lu.solve(b).map(|x| full((x, None))),
+            IterationFactor::Sparse(lu) => {
+                NonlinearStructure::solve(lu, b).map(|x| full((x, None)))
+            }
             IterationFactor::Mirrored { subspace, inner } => {
                 let (reduced, outside) = subspace.restrict(b);
                 let c = inner.solve_with_damping(&reduced)?;
@@ -153,7 +160,7 @@ impl IterationFactor {
                 })
             }
             IterationFactor::Damped(f) => {
-                let x0 = f.lu.solve(b)?;
+                let x0 = NonlinearStructure::solve(&f.lu, b)?;
                 let y = f.mass.apply(&x0);
                 let r = y.len();
                 let mut z = Mat::<f64>::zeros(r, 1);
@@ -163,7 +170,7 @@ impl IterationFactor {
                 let z: Vec<f64> = (0..r).map(|i| z[(i, 0)]).collect();
                 let mut rhs = b.to_vec();
                 f.mass.add_transpose(&z, -1.0, &mut rhs);
-                let x = f.lu.solve(&rhs)?;
+                let x = NonlinearStructure::solve(&f.lu, &rhs)?;
                 let mut cx = vec![0.0; b.len()];
                 f.mass.add_transpose(&z, 1.0 / f.gamma_p, &mut cx);
                 Some(full((x, Some(cx))))

@@ -11,11 +11,11 @@
 //! The reduced space keeps six DOFs per representative block, so block-diagonal masses stay
 //! block diagonal; the held centre-line DOFs get a unit diagonal and a zero right-hand side.
 
+use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
 use faer::sparse::{SparseColMat, SymbolicSparseColMat, Triplet};
 use nalgebra::Matrix6;
 
 use super::assembly::LinearStructure;
-use super::sparse_lu::{SparseLu, SymbolicFactor};
 use super::symmetry::{MIRROR_SIGNS, MirrorMap};
 
 /// An operator counts as mirror-symmetric when |A_ij − s_i·s_j·A_i′j′| stays below this
@@ -42,7 +42,7 @@ pub struct SymmetricSubspace {
     held: Vec<usize>,
     /// Reduced pattern and its symbolic LU (computed once).
     pattern: SymbolicSparseColMat<usize>,
-    symbolic_lu: SymbolicFactor,
+    symbolic_lu: SymbolicLu<usize>,
 }
 
 impl SymmetricSubspace {
@@ -125,7 +125,7 @@ impl SymmetricSubspace {
             .iter()
             .map(|&d| reduced_entry(d, d))
             .collect::<Option<_>>()?;
-        let symbolic_lu = SymbolicFactor::new(reduced_pattern.as_ref())?;
+        let symbolic_lu = SymbolicLu::try_new(reduced_pattern.as_ref()).ok()?;
         Some(SymmetricSubspace {
             rows,
             representative,
@@ -158,7 +158,7 @@ impl SymmetricSubspace {
 
     /// Sparse LU of Qᵀ·A·Q for full-pattern values of A (check [`Self::is_symmetric`] first);
     /// `None` if the reduced matrix is singular.
-    pub fn factorize(&self, values: &[f64]) -> Option<SparseLu> {
+    pub fn factorize(&self, values: &[f64]) -> Option<Lu<usize, f64>> {
         let mut reduced = vec![0.0; self.pattern.row_idx().len()];
         for (&a, target) in values.iter().zip(&self.scatter) {
             if let Some((p, q)) = *target {
@@ -169,7 +169,7 @@ impl SymmetricSubspace {
             reduced[p] = 1.0;
         }
         let m = SparseColMat::new(self.pattern.clone(), reduced);
-        self.symbolic_lu.factorize(m.as_ref())
+        Lu::try_new_with_symbolic(self.symbolic_lu.clone(), m.as_ref()).ok()
     }
 
     /// b_s = Qᵀ·b, with ‖b − Q·Qᵀ·b‖ (the part of b the subspace cannot represent).

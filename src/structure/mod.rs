@@ -19,7 +19,6 @@ mod modes;
 mod nonlinear;
 mod rigid_body;
 mod rotation;
-mod sparse_lu;
 mod sparse_pattern;
 mod statics;
 mod symmetry;
@@ -42,7 +41,6 @@ pub use nonlinear::{
 };
 pub use rigid_body::{NodeBody, element_half_body, node_bodies};
 pub use rotation::{exp_map, log_map, orthonormalize, tangent, tangent_inverse};
-pub use sparse_lu::{SparseLu, SymbolicFactor};
 pub use sparse_pattern::BlockPattern;
 pub use statics::{NodalLoad, StaticSolution};
 pub use symmetry::{MirrorMap, Symmetry, column};

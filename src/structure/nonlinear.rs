@@ -6,6 +6,8 @@
 
 use std::sync::Arc;
 
+use faer::linalg::solvers::Solve;
+use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
 use nalgebra::{Matrix6, SMatrix, Vector3, Vector6};
 
 use super::StructureError;
@@ -14,7 +16,6 @@ use super::configuration::Configuration;
 use super::constraints::rigid_link;
 use super::corotational::CoRotationalBeam;
 use super::mirror_subspace::SymmetricSubspace;
-use super::sparse_lu::{SparseLu, SymbolicFactor};
 use super::sparse_pattern::BlockPattern;
 use super::statics::NodalLoad;
 
@@ -93,7 +94,7 @@ pub struct NonlinearStructure {
     pub linear: LinearStructure,
     pub elements: Vec<CoRotationalBeam>,
     pattern: BlockPattern,
-    symbolic_lu: SymbolicFactor,
+    symbolic_lu: SymbolicLu<usize>,
     /// The symmetric half of the DOF space, for a mirror-symmetric structure.
     mirror: Option<Arc<SymmetricSubspace>>,
 }
@@ -131,9 +132,8 @@ impl NonlinearStructure {
         }
         blocks.extend((0..linear.dofs.owners.len()).map(|b| (6 * b, 6 * b)));
         let pattern = BlockPattern::new(linear.dof_count(), blocks)?;
-        let symbolic_lu = SymbolicFactor::new(pattern.symbolic().as_ref()).ok_or_else(|| {
-            StructureError::Assembly("symbolic LU of the tangent pattern failed".into())
-        })?;
+        let symbolic_lu = SymbolicLu::try_new(pattern.symbolic().as_ref())
+            .map_err(|e| StructureError::Assembly(format!("{e:?}")))?;
         let mirror = SymmetricSubspace::new(&linear, pattern.symbolic()).map(Arc::new);
         Ok(NonlinearStructure {
             linear,
@@ -334,9 +334,17 @@ impl NonlinearStructure {
     }
 
     /// Factorises tangent values of the pattern (symbolic analysis reused).
-    pub fn factorize(&self, values: Vec<f64>) -> Option<SparseLu> {
+    pub fn factorize(&self, values: Vec<f64>) -> Option<Lu<usize, f64>> {
         let m = self.pattern.matrix(values);
-        self.symbolic_lu.factorize(m.as_ref())
+        Lu::try_new_with_symbolic(self.symbolic_lu.clone(), m.as_ref()).ok()
+    }
+
+    /// Solves K·x = b with a factorisation; `None` if the solution is not finite.
+    pub fn solve(lu: &Lu<usize, f64>, b: &[f64]) -> Option<Vec<f64>> {
+        let mut rhs = faer::Mat::<f64>::from_fn(b.len(), 1, |i, _| b[i]);
+        lu.solve_in_place(rhs.as_mut());
+        let x: Vec<f64> = (0..b.len()).map(|i| rhs[(i, 0)]).collect();
+        x.iter().all(|v| v.is_finite()).then_some(x)
     }
 
     /// Static equilibrium under the load case at λ = 1, with adaptive load stepping.
@@ -412,7 +420,7 @@ impl NonlinearStructure {
                 .factorize(values)
                 .ok_or(FailureReason::SingularTangent)?;
             let neg: Vec<f64> = lin.residual.iter().map(|r| -r).collect();
-            let dq = lu.solve(&neg).ok_or(FailureReason::SingularTangent)?;
+            let dq = Self::solve(&lu, &neg).ok_or(FailureReason::SingularTangent)?;
             config.update(&self.linear, &dq);
             if !config.is_finite() {
                 return Err(FailureReason::NotFinite);
