@@ -76,10 +76,8 @@ impl Configuration {
         s: &LinearStructure,
         node: usize,
     ) -> Option<(usize, Matrix6<f64>, Option<Vector3<f64>>)> {
-        self.link_offset(s, node).map(|(first, r)| {
-            let b = r.map_or(Matrix6::identity(), |r| super::constraints::rigid_link(&r));
-            (first, b, r)
-        })
+        self.link_offset(s, node)
+            .map(|(first, r)| (first, super::constraints::link_matrix(r), r))
     }
 
     /// The first independent DOF of a node and, for a slave, its current offset r from the

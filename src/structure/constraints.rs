@@ -38,6 +38,12 @@ pub fn rigid_link(r: &Vector3<f64>) -> Matrix6<f64> {
     b
 }
 
+/// The link transformation of a node: [`rigid_link`] of a slave's offset, the identity for
+/// an independent node (`None`).
+pub fn link_matrix(offset: Option<Vector3<f64>>) -> Matrix6<f64> {
+    offset.map_or(Matrix6::identity(), |r| rigid_link(&r))
+}
+
 impl DofMap {
     /// Builds the map of a validated topology (links acyclic, each slave linked once).
     pub fn new(topo: &Topology) -> DofMap {

@@ -13,7 +13,7 @@ use nalgebra::{Matrix6, SMatrix, Vector3, Vector6};
 use super::StructureError;
 use super::assembly::LinearStructure;
 use super::configuration::Configuration;
-use super::constraints::rigid_link;
+use super::constraints::link_matrix;
 use super::corotational::CoRotationalBeam;
 use super::mirror_subspace::SymmetricSubspace;
 use super::sparse_pattern::BlockPattern;
@@ -312,7 +312,7 @@ impl NonlinearStructure {
             }
             if let Some(t) = tangent.as_mut() {
                 if let Some(k) = &node_k[n] {
-                    let b = offset.map_or(Matrix6::identity(), |r| rigid_link(&r));
+                    let b = link_matrix(offset);
                     self.pattern.add(t, first, first, &(b.transpose() * k * b));
                 }
                 if let Some(r) = offset {
