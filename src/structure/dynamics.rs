@@ -153,10 +153,10 @@ impl<'a> TransientSolver<'a> {
                 .is_some_and(|f| f.is_mirrored())
     }
 
-    /// Whether the run works in the symmetric subspace (a mirror-symmetric structure it has not
-    /// left), so that its states are mirror-symmetric.
-    fn in_symmetric_subspace(&self) -> bool {
-        self.mirror.is_some() && !self.mirror_left.get()
+    /// The symmetric subspace while the run works in it (a mirror-symmetric structure it has
+    /// not left), so that its states are mirror-symmetric.
+    fn active_mirror(&self) -> Option<&MirrorSolve<'a>> {
+        self.mirror.as_ref().filter(|_| !self.mirror_left.get())
     }
 
     /// C·v of linear kinematics: in the symmetric subspace while the run solves there.
@@ -175,7 +175,7 @@ impl<'a> TransientSolver<'a> {
     /// kinematics the modal damping enters exactly (Woodbury form).
     fn factorise(&self, values: Vec<f64>, gamma_p: f64) -> Option<IterationFactor> {
         let linear = self.options.kinematics == Kinematics::Linear;
-        if let Some(m) = self.mirror.as_ref().filter(|_| !self.mirror_left.get()) {
+        if let Some(m) = self.active_mirror() {
             let damping = match (linear, self.damping, &m.damping) {
                 (true, Some(_), Some(d)) => Some((*d, gamma_p)),
                 _ => None,
@@ -311,7 +311,7 @@ impl<'a> TransientSolver<'a> {
                     beta_p,
                     gamma_p,
                     tangent: refactor,
-                    mirror_symmetric: self.in_symmetric_subspace(),
+                    mirror_symmetric: self.active_mirror().is_some(),
                 };
                 let loads = forcing.loads(state, &next, c);
                 let coefficients = refactor.then_some((beta_p, gamma_p, lambdas.as_slice()));

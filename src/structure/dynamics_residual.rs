@@ -23,7 +23,7 @@ impl TransientSolver<'_> {
             beta_p: 0.0,
             gamma_p: 0.0,
             tangent: false,
-            mirror_symmetric: self.in_symmetric_subspace(),
+            mirror_symmetric: self.active_mirror().is_some(),
         };
         let loads = forcing.loads(&state, &state, at_rest);
         let DynamicResidual {
@@ -42,7 +42,7 @@ impl TransientSolver<'_> {
         // In the symmetric subspace the run starts from the symmetric part of the accelerations:
         // the rest is the round-off of r on near-massless directions, which the subspace would
         // never correct; a residual outside the subspace beyond the tolerance leaves it.
-        if let Some(m) = self.mirror.as_ref().filter(|_| !self.mirror_left.get()) {
+        if let Some(m) = self.active_mirror() {
             let target = (self.options.force_tolerance * scale).max(floor);
             if m.subspace.restrict(&r).1 > target {
                 self.mirror_left.set(true);
