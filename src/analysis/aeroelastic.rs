@@ -18,7 +18,7 @@ use crate::aero::{
 use crate::model::ValidatedModel;
 use crate::structure::{
     Configuration, DynamicState, IterationCoefficients, Kinematics, LinearStructure, LoadCase,
-    MirrorMap, ModalAnalysis, ModalDamping, NodeDofs, NonlinearStructure, StructureError, exp_map,
+    ModalAnalysis, ModalDamping, NodeDofs, NonlinearStructure, StructureError, exp_map,
 };
 
 pub use super::aero_forcing::AeroForcing;
@@ -162,8 +162,7 @@ impl AeroelasticModel {
     /// which of two coincident centre-line nodes carries a strip).
     pub fn strips_mirror_the_structure(&self) -> bool {
         let linear = self.aero.linear();
-        let (Some(pairs), Some(map)) = (linear.mirror(), MirrorMap::of(&self.structure.linear))
-        else {
+        let (Some(pairs), Some(map)) = (linear.mirror(), self.structure.mirror_map()) else {
             return false;
         };
         let blocks = linear.blocks();

@@ -388,8 +388,7 @@ mod tests {
         let modes = ModalAnalysis::default().solve(&s).expect("modes");
         let d = ModalDamping::new(&s, &modes, 0.02);
         let structure = crate::structure::NonlinearStructure::new(s).expect("pattern");
-        let q = SymmetricSubspace::new(&structure.linear, structure.pattern().symbolic())
-            .expect("GBJ is symmetric");
+        let q = structure.symmetric_subspace().expect("GBJ is symmetric");
         let reduced: Vec<f64> = (0..q.reduced_len())
             .map(|i| ((i * 37 % 101) as f64 / 50.0) - 1.0)
             .collect();

@@ -48,8 +48,12 @@ pub struct SymmetricSubspace {
 impl SymmetricSubspace {
     /// The subspace of a structure whose independent node blocks are mirror images of each
     /// other, for matrices of the full `pattern`; `None` for an asymmetric structure.
-    pub fn new(s: &LinearStructure, pattern: &SymbolicSparseColMat<usize>) -> Option<Self> {
-        let image_block = MirrorMap::of(s)?.block_images(s)?;
+    pub fn new(
+        s: &LinearStructure,
+        map: &MirrorMap,
+        pattern: &SymbolicSparseColMat<usize>,
+    ) -> Option<Self> {
+        let image_block = map.block_images(s)?;
         let blocks = image_block.len();
         let n = 6 * blocks;
         let mut representative = vec![0; blocks];

@@ -18,6 +18,7 @@ use super::corotational::CoRotationalBeam;
 use super::mirror_subspace::SymmetricSubspace;
 use super::sparse_pattern::BlockPattern;
 use super::statics::NodalLoad;
+use super::symmetry::MirrorMap;
 
 /// Loads of a static (or dynamic) load case, scaled together by the load factor λ.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -97,6 +98,8 @@ pub struct NonlinearStructure {
     symbolic_lu: SymbolicLu<usize>,
     /// The symmetric half of the DOF space, for a mirror-symmetric structure.
     mirror: Option<Arc<SymmetricSubspace>>,
+    /// The node mirror map, for a structure whose nodes all have mirror images.
+    mirror_map: Option<MirrorMap>,
 }
 
 /// Residual (internal − external) and, when asked, tangent values in the block pattern.
@@ -134,14 +137,24 @@ impl NonlinearStructure {
         let pattern = BlockPattern::new(linear.dof_count(), blocks)?;
         let symbolic_lu = SymbolicLu::try_new(pattern.symbolic().as_ref())
             .map_err(|e| StructureError::Assembly(format!("{e:?}")))?;
-        let mirror = SymmetricSubspace::new(&linear, pattern.symbolic()).map(Arc::new);
+        let mirror_map = MirrorMap::of(&linear);
+        let mirror = mirror_map
+            .as_ref()
+            .and_then(|m| SymmetricSubspace::new(&linear, m, pattern.symbolic()))
+            .map(Arc::new);
         Ok(NonlinearStructure {
             linear,
             elements,
             pattern,
             symbolic_lu,
             mirror,
+            mirror_map,
         })
+    }
+
+    /// Each node's mirror-image node about the x–z plane, if every node has one.
+    pub fn mirror_map(&self) -> Option<&MirrorMap> {
+        self.mirror_map.as_ref()
     }
 
     /// The symmetric half of the DOF space of a mirror-symmetric structure.
