@@ -48,8 +48,9 @@ pub struct AeroForcing<'a> {
     /// Linear runs: the step's states are mirror-symmetric and so is the flow (a vertical
     /// gust), so the linear strips evaluate one strip of each mirror pair.
     symmetric: bool,
-    /// The strips' mirror pairs sit on mirror-image nodes of the structure.
-    strips_mirror: bool,
+    /// Linear run, vertical gust (or none), strips' mirror pairs on mirror-image nodes: the
+    /// run's mirror-symmetric states may evaluate one strip of each pair.
+    mirrorable: bool,
 }
 
 /// 6×6 blocks between model nodes.
@@ -86,7 +87,9 @@ impl<'a> AeroForcing<'a> {
             wing_angles,
             linear_flow: std::cell::RefCell::new(None),
             symmetric: false,
-            strips_mirror: kinematics == Kinematics::Linear && system.strips_mirror_the_structure(),
+            mirrorable: kinematics == Kinematics::Linear
+                && gust.is_none_or(|g| g.profile().direction() == GustDirection::Vertical)
+                && system.strips_mirror_the_structure(),
         }
     }
 
@@ -307,12 +310,7 @@ impl Forcing for AeroForcing<'_> {
         c: IterationCoefficients,
     ) -> ExternalLoads {
         self.step = c.step;
-        self.symmetric = self.strips_mirror
-            && c.mirror_symmetric
-            && self
-                .gust
-                .as_ref()
-                .is_none_or(|g| g.profile().direction() == GustDirection::Vertical);
+        self.symmetric = self.mirrorable && c.mirror_symmetric;
         let mut case = self.system.gravity();
         self.last = None;
         match self.evaluate_step(state, c.step) {
