@@ -22,8 +22,11 @@ const NODE: [f64; 6] = [1.0, -1.0, 1.0, -1.0, 1.0, -1.0];
 const VECTOR: [f64; 3] = [1.0, -1.0, 1.0];
 const PSEUDO: [f64; 3] = [-1.0, 1.0, -1.0];
 
-/// Relative tolerance of the geometric pairing (of the model size) and of the block check (of
-/// the block's largest entry).
+/// Relative tolerance of the geometric pairing of leading edges (of the model size, as the
+/// structure's node mirror map).
+const PAIRING_TOLERANCE: f64 = 1e-6;
+
+/// Relative tolerance of the block check (of the block's largest entry).
 const TOLERANCE: f64 = 1e-9;
 
 /// The mirror image of every strip (itself for a strip on the plane of symmetry).
@@ -41,7 +44,7 @@ impl StripMirror {
             .iter()
             .map(|s| s.leading_edge.norm())
             .fold(1.0, f64::max);
-        let tol = 1e-6 * extent;
+        let tol = PAIRING_TOLERANCE * extent;
         let image: Vec<usize> = list
             .iter()
             .map(|s| {
