@@ -400,7 +400,7 @@ mod tests {
             "outside {}",
             q.restrict(&full).1
         );
-        let restricted = d.restricted(&q).force(&q, &v);
+        let restricted = d.restricted(q).force(q, &v);
         for (a, b) in restricted.iter().zip(&full) {
             assert!((a - b).abs() <= 1e-11 * norm, "{a} vs {b}");
         }
