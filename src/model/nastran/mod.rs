@@ -1,0 +1,27 @@
+//! Nastran bulk data: a reader that turns small-, large- and free-field entries (with their
+//! continuations, comments and `INCLUDE`s) into cards with exact source positions, and a typed
+//! layer for the structural cards of the DC-3 model (GRID, CORD1R/CORD2R, CONM2, CBAR, PBAR,
+//! MAT1, RBE2) with the CONM2 mass properties.
+//! Source: MSC Nastran Quick Reference Guide, "Bulk Data Entries", "INCLUDE" and each entry.
+//!
+//! The reader keeps every card; which ones a later stage supports is for that stage to say.
+
+mod card;
+mod cards;
+mod coord;
+mod deck;
+mod error;
+mod field;
+mod include;
+mod line;
+mod mass;
+mod model;
+
+pub use card::{Card, FieldSpan};
+pub use cards::{BarOrientation, Cbar, Components, Conm2, Grid, Mat1, Pbar, Rbe2};
+pub use coord::{CoordDef, Cord1r, Cord2r, Frame};
+pub use deck::{BulkDeck, ReadOptions, read_bulk, read_bulk_str, read_bulk_with};
+pub use error::{FieldError, NastranError, SourceLine, Warning};
+pub use field::{Field, parse_int, parse_real};
+pub use mass::{MassProperties, PlacedMass, conm2_mass};
+pub use model::StructuralModel;
