@@ -3,6 +3,7 @@
 //! Owns the input format and its rules. Knows nothing of elements, matrices or solvers.
 
 mod error;
+pub mod nastran;
 mod planform;
 mod section;
 mod stick;
