@@ -1,5 +1,5 @@
 //! Discrete 1-cos gusts: VALIDATION A5 (CS-25.341(a) design gust velocity) and A6 (gust
-//! penetration), the profile's shape, and the paper gust of reference-aircraft.md.
+//! penetration), the profile's shape, and the paper gust of docs/reference-aircraft.md.
 
 use flexloads::aero::gust::{GRADIENT_MAX, GRADIENT_MIN, check_gradient};
 use flexloads::aero::{
@@ -229,7 +229,7 @@ fn profile_shape() {
     assert_eq!(lateral.velocity_vector(h), Vector3::new(0.0, u, 0.0));
 }
 
-/// The paper gust of reference-aircraft.md: U_ds = 24.05 m/s (78.9 ft/s), 2H = 30.48 m
+/// The paper gust of docs/reference-aircraft.md: U_ds = 24.05 m/s (78.9 ft/s), 2H = 30.48 m
 /// (100 ft); the front starts 10 m ahead of the nose at 140 m/s.
 #[test]
 fn paper_gust() {

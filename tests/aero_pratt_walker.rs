@@ -1,5 +1,5 @@
-//! VALIDATION.md A4 (Pratt & Walker, NACA TR 1206): a rigid airfoil in plunge only meets a 1-cos
-//! gust of gradient H = 12.5 c̄; the peak load-factor increment equals
+//! docs/validation.md A4 (Pratt & Walker, NACA TR 1206): a rigid airfoil in plunge only meets a
+//! 1-cos gust of gradient H = 12.5 c̄; the peak load-factor increment equals
 //! K_g·ρ₀·U_de·V·a / (2·W/S) with K_g = 0.88μ/(5.3 + μ), μ = 2(W/S)/(ρ·c̄·a·g), within 5 %,
 //! for μ = 10, 30, 100. The aerodynamics is the project's unsteady strip theory (Wagner and
 //! Küssner lag states, apparent mass); the plunge equation m·z̈ = L is marched here by RK4.

@@ -1,4 +1,4 @@
-//! Aerodynamic strips of the reference aircraft GBJ (reference-aircraft.md): geometry and
+//! Aerodynamic strips of the reference aircraft GBJ (docs/reference-aircraft.md): geometry and
 //! attachment, exact load transfer (paper Eq. 39–40), virtual-work consistency, left/right
 //! symmetry, the linear mode as the exact linearisation of the nonlinear one, and large-angle
 //! kinematics.
@@ -69,7 +69,7 @@ fn relative(a: f64, scale: f64) -> f64 {
 }
 
 /// 10 + 10 wing, 4 VTP and 4 + 4 HTP intervals; wing strips cover the wing planform area
-/// 94.25 m² (reference-aircraft.md) in x–y projection, the HTP 2·4.6·(2.6 + 1.1)/2 m² and the
+/// 94.25 m² (docs/reference-aircraft.md) in x–y projection, the HTP 2·4.6·(2.6 + 1.1)/2 m² and the
 /// VTP 4.9·(4.2 + 2.8)/2 m²; normals oriented like the VLM's; attachments on own beams.
 #[test]
 fn gbj_strip_geometry_and_attachment() {

@@ -1,4 +1,4 @@
-//! VALIDATION.md W4: time-step and mesh convergence of the GBJ paper-gust peak root bending
+//! docs/validation.md W4: time-step and mesh convergence of the GBJ paper-gust peak root bending
 //! moment — change < 0.1 % when the step is halved and < 0.5 % when the elements are doubled.
 
 mod common;
@@ -35,7 +35,7 @@ fn peak(elements_per_interval: usize, step: f64, kinematics: Kinematics) -> f64 
 fn w4_time_step_and_mesh_convergence() {
     for kinematics in [Kinematics::Linear, Kinematics::Nonlinear] {
         // Base mesh: two elements per table interval, the 20 strips per wing side that
-        // reference-aircraft.md asks for loads (one per interval is 2.8 % off).
+        // docs/reference-aircraft.md asks for loads (one per interval is 2.8 % off).
         let (coarse, fine) = (peak(2, 0.0025, kinematics), peak(2, 0.00125, kinematics));
         let dt_change = ((fine - coarse) / fine).abs();
         let refined = peak(4, 0.0025, kinematics);

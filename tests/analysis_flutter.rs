@@ -1,4 +1,4 @@
-//! Aeroelastic stability (VALIDATION.md F1, F2, F3): eigenvalues of the aeroelastic system
+//! Aeroelastic stability (docs/validation.md F1, F2, F3): eigenvalues of the aeroelastic system
 //! linearised about an equilibrium, with Jones–Wagner lag states, swept over speed.
 
 mod common;
@@ -16,7 +16,7 @@ use flexloads::reference::{goland, hale};
 /// HALE density of VALIDATION F2/F3 (20 km) [kg/m³].
 const HALE_DENSITY: f64 = 0.0889;
 
-/// VALIDATION.md F1: Goland wing (S3 data), sea level, 2D strip theory (a = 2π, no 3D
+/// docs/validation.md F1: Goland wing (S3 data), sea level, 2D strip theory (a = 2π, no 3D
 /// correction). Goland (1945): ≈ 137.2 m/s, ≈ 70.7 rad/s; independent Jones–Wagner state-space
 /// strip computation with 24 elements: 137.4 m/s, 69.4 rad/s; within 4 %. With the 3D
 /// (vortex-lattice) lift-slope correction the speed rises — reported.
@@ -74,7 +74,7 @@ fn f1_goland_wing_flutter() {
     }
 }
 
-/// VALIDATION.md F2: HALE wing (S4 data), ρ = 0.0889 kg/m³, 2D strip theory. Patil et al.
+/// docs/validation.md F2: HALE wing (S4 data), ρ = 0.0889 kg/m³, 2D strip theory. Patil et al.
 /// (finite-state inflow): flutter 32.21 m/s at 22.61 rad/s, divergence 37.29 m/s; independent
 /// Jones–Wagner strip computation: 32.66 m/s, 22.07 rad/s, divergence 37.15 m/s; within 3 %.
 #[test]
@@ -151,7 +151,7 @@ fn flutter_speed_converges_with_the_mode_count() {
     }
 }
 
-/// VALIDATION.md F3: HALE wing nonlinear flutter speed versus static tip displacement
+/// docs/validation.md F3: HALE wing nonlinear flutter speed versus static tip displacement
 /// (digitised literature curve, Patil, Hodges & Cesnik 2001): 0.005 m: 32.15; 0.80 m: 28.41;
 /// 1.46 m: 23.41; 2.08 m: 23.01; 2.76 m: 20.31 m/s — the trend (falling ~35 % by 2.8 m)
 /// reproduced, each point within 10 %. These digitised values are those AeroBeams.jl compares

@@ -17,7 +17,7 @@ use flexloads::structure::Kinematics;
 use flexloads::study::{DesignDelta, SectionProperty, apply};
 use nalgebra::{Matrix3, Vector3};
 
-/// reference-aircraft.md baseline flight speed [m/s] (sea level ISA).
+/// docs/reference-aircraft.md baseline flight speed [m/s] (sea level ISA).
 const DESIGN_SPEED: f64 = 140.0;
 const SEA_LEVEL: f64 = 1.225;
 
@@ -40,7 +40,7 @@ fn scaled(model: &StickModel, components: &[&str], factor: f64) -> StickModel {
 }
 
 /// GBJ sweep settings: 3D lift slopes, 20 elastic modes, 2 % structural damping
-/// (reference-aircraft.md).
+/// (docs/reference-aircraft.md).
 fn options(from: f64, to: f64, points: usize) -> FlutterOptions {
     FlutterOptions {
         vlm: true,

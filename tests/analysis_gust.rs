@@ -1,5 +1,5 @@
-//! Whole-aircraft gust response of the GBJ: VALIDATION.md W2 (symmetry) and W3 (linear limit of
-//! the nonlinear run), on the paper gust of reference-aircraft.md.
+//! Whole-aircraft gust response of the GBJ: docs/validation.md W2 (symmetry) and W3 (linear limit
+//! of the nonlinear run), on the paper gust of docs/reference-aircraft.md.
 
 mod common;
 
@@ -49,7 +49,7 @@ fn history<'a>(r: &'a GustResponse, name: &str) -> &'a [f64] {
         .bending_moment
 }
 
-/// VALIDATION.md W2: left and right wing root loads equal within 1e-9 relative for the
+/// docs/validation.md W2: left and right wing root loads equal within 1e-9 relative for the
 /// symmetric aircraft and a symmetric gust, linear and nonlinear.
 #[test]
 fn w2_left_and_right_root_loads_are_equal() {
@@ -74,9 +74,9 @@ fn w2_left_and_right_root_loads_are_equal() {
     }
 }
 
-/// VALIDATION.md W3: as U_ds → 0 the nonlinear incremental response equals the linear one, and the
-/// nonlinear increment Δ grows like U_ds² (log–log slope 2 ± 0.1). Both runs must start from the
-/// same equilibrium for a pure second-order Δ, so this uses the GBJ with untwisted symmetric
+/// docs/validation.md W3: as U_ds → 0 the nonlinear incremental response equals the linear one, and
+/// the nonlinear increment Δ grows like U_ds² (log–log slope 2 ± 0.1). Both runs must start from
+/// the same equilibrium for a pure second-order Δ, so this uses the GBJ with untwisted symmetric
 /// sections and no gravity (the trim is the jig, unloaded); on the 1-g GBJ the nonlinear run is
 /// linearised about the deflected 1-g shape, which adds a term linear in U_ds (reported below).
 #[test]

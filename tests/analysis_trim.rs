@@ -1,4 +1,4 @@
-//! Trim of the free-flying GBJ (VALIDATION.md W1): lift = n·W within 1e-6 relative and the
+//! Trim of the free-flying GBJ (docs/validation.md W1): lift = n·W within 1e-6 relative and the
 //! pitching moment about the CG within 1e-6·W·c̄, linear and nonlinear.
 
 mod common;
@@ -9,11 +9,11 @@ use flexloads::structure::Kinematics;
 
 fn gbj_model() -> AeroelasticModel {
     let v = gbj(1).validate().expect("GBJ");
-    // reference-aircraft.md baseline flight: sea level, 140 m/s TAS, n = 1.
+    // docs/reference-aircraft.md baseline flight: sea level, 140 m/s TAS, n = 1.
     common::gbj_aeroelastic(&v, 1.0)
 }
 
-/// VALIDATION.md W1.
+/// docs/validation.md W1.
 #[test]
 fn w1_gbj_trims_in_level_flight_linear_and_nonlinear() {
     let system = gbj_model();
@@ -44,8 +44,8 @@ fn w1_gbj_trims_in_level_flight_linear_and_nonlinear() {
     }
 }
 
-/// The GBJ paper gust (reference-aircraft.md): U_ds = 24.05 m/s, 2H = 30.48 m, front 10 m ahead
-/// of the nose, 1.5 s after the nose enters; linear and nonlinear, up and down.
+/// The GBJ paper gust (docs/reference-aircraft.md): U_ds = 24.05 m/s, 2H = 30.48 m, front 10 m
+/// ahead of the nose, 1.5 s after the nose enters; linear and nonlinear, up and down.
 #[test]
 fn gbj_paper_gust_linear_and_nonlinear() {
     use flexloads::aero::{GustDirection, GustEncounter, GustProfile, GustSign};

@@ -172,7 +172,8 @@ fn run_rejects_an_unknown_field_with_its_path() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// `flexloads flutter` on the shipped HALE wing reproduces VALIDATION.md F2 (32.21 m/s, within 3 %).
+/// `flexloads flutter` on the shipped HALE wing reproduces docs/validation.md F2 (32.21 m/s,
+/// within 3 %).
 #[test]
 fn flutter_command_reports_the_hale_flutter_speed() {
     let out = flexloads(&[

@@ -1,4 +1,4 @@
-//! The reference aircraft GBJ (reference-aircraft.md) through the linear structural core:
+//! The reference aircraft GBJ (docs/reference-aircraft.md) through the linear structural core:
 //! mass properties, planform, rigid-body and elastic modes, mirror symmetry.
 
 mod common;
@@ -16,7 +16,7 @@ fn summary(elements_per_interval: usize, modes: usize) -> ModelSummary {
     ModelSummary::compute(&v, modes).expect("summary")
 }
 
-/// reference-aircraft.md "Totals": mass ≈ 34 000 kg (±1 %), CG ≈ 28 % of the MAC (MAC 3.564 m,
+/// docs/reference-aircraft.md "Totals": mass ≈ 34 000 kg (±1 %), CG ≈ 28 % of the MAC (MAC 3.564 m,
 /// leading edge at x = 14.434 m; within 0.1 m), wing area 94.25 m², span 29.0 m.
 #[test]
 fn gbj_mass_cg_and_planform_match_the_reference_totals() {

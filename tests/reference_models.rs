@@ -1,16 +1,24 @@
-//! The reference-model generators: validity, fidelity to `reference-aircraft.md`, mass, mirror
-//! symmetry and the shipped `examples/*.json`.
+//! The reference-model generators: validity, fidelity to `docs/reference-aircraft.md`, mass,
+//! mirror symmetry and the shipped `examples/*.json`.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use flexloads::model::*;
 use flexloads::reference::{gbj, gbj_fuselage_masses, gbj_station_tables, goland, hale};
 use nalgebra::Vector3;
 
-const REFERENCE: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../shared/reference-aircraft.md"
-);
+/// The repository the tests run in. `cargo test` sets `CARGO_MANIFEST_DIR` when it runs a test
+/// binary, so a binary built in another checkout (a shared target directory) still reads this
+/// tree's files; the compile-time value is the fallback for running the binary by hand.
+fn repository() -> PathBuf {
+    std::env::var_os("CARGO_MANIFEST_DIR")
+        .map_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")), PathBuf::from)
+}
+
+/// The GBJ reference document shipped in the repository (its station tables are data).
+fn reference_document() -> PathBuf {
+    repository().join("docs").join("reference-aircraft.md")
+}
 
 fn component<'a>(m: &'a StickModel, name: &str) -> &'a Component {
     m.components
@@ -147,7 +155,9 @@ fn number(cell: &str) -> f64 {
 
 #[test]
 fn gbj_tables_equal_the_reference_document() {
-    let text = std::fs::read_to_string(REFERENCE).expect("reference-aircraft.md is readable");
+    let path = reference_document();
+    let text = std::fs::read_to_string(&path)
+        .unwrap_or_else(|e| panic!("{} is not readable: {e}", path.display()));
     let headings = [
         ("wing", "## Wing"),
         ("vtp", "## Vertical tail"),
@@ -274,9 +284,7 @@ fn gbj_left_side_mirrors_the_right() {
 }
 
 fn example_path(file: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("examples")
-        .join(file)
+    repository().join("examples").join(file)
 }
 
 fn examples() -> [(&'static str, StickModel, &'static str); 3] {

@@ -1,4 +1,4 @@
-//! VALIDATION.md S3 (Goland wing) and S4 (Patil–Hodges–Cesnik HALE wing): clamped natural
+//! docs/validation.md S3 (Goland wing) and S4 (Patil–Hodges–Cesnik HALE wing): clamped natural
 //! frequencies of the project's own lumped-mass beam model against the published values.
 
 mod common;
@@ -29,7 +29,7 @@ fn modes(model: StickModel, count: usize) -> Vec<(f64, Deformation, Option<&'sta
         .collect()
 }
 
-/// VALIDATION.md S3: Goland wing, coupled bending–torsion, Euler–Bernoulli converged:
+/// docs/validation.md S3: Goland wing, coupled bending–torsion, Euler–Bernoulli converged:
 /// 48.16, 95.74, 243.9 rad/s within 1 %.
 #[test]
 fn s3_goland_wing_frequencies() {
@@ -52,7 +52,7 @@ fn s3_goland_wing_frequencies() {
     assert_eq!(fine[1].1, Deformation::Torsion);
 }
 
-/// VALIDATION.md S4: HALE wing (Patil, Hodges & Cesnik 2001), uncoupled: 1st flap 2.243,
+/// docs/validation.md S4: HALE wing (Patil, Hodges & Cesnik 2001), uncoupled: 1st flap 2.243,
 /// 2nd flap 14.06, 1st torsion 31.05, 1st edge 31.72 rad/s within 1 %.
 #[test]
 fn s4_hale_wing_frequencies() {

@@ -1,6 +1,6 @@
 //! The service end to end (issue 7): the real server on a loopback port, on SQLite and on
-//! PostgreSQL; upload the GBJ, submit the paper study (reference-aircraft.md, Table 1), poll to
-//! completion, read sensitivities, verdicts and a time history; a single analysis; the
+//! PostgreSQL; upload the GBJ, submit the paper study (docs/reference-aircraft.md, Table 1), poll
+//! to completion, read sensitivities, verdicts and a time history; a single analysis; the
 //! dashboard queries; the design-tool client `examples/client.py`; and every response checked
 //! against `api/openapi.yaml`.
 

@@ -1,6 +1,6 @@
 //! Structural dynamics with the implicit generalised-α integrator: step response of the linear
-//! model, VALIDATION.md N6 (energy of undamped nonlinear free vibration), and the free-free GBJ
-//! falling under gravity in linear and nonlinear kinematics.
+//! model, docs/validation.md N6 (energy of undamped nonlinear free vibration), and the free-free
+//! GBJ falling under gravity in linear and nonlinear kinematics.
 
 mod common;
 
@@ -156,7 +156,7 @@ fn modal_reduction_converges_to_the_full_linear_response() {
     assert!(worst < 0.005 * peak);
 }
 
-/// VALIDATION.md N6: releasing the N1 k = 2 state, the undamped nonlinear free vibration
+/// docs/validation.md N6: releasing the N1 k = 2 state, the undamped nonlinear free vibration
 /// conserves total energy within 0.5 % over 10 periods with the non-dissipative setting ρ∞ = 1.
 #[test]
 fn n6_nonlinear_free_vibration_conserves_energy() {

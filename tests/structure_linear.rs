@@ -1,4 +1,4 @@
-//! Linear structure validation: VALIDATION.md S1 (static cantilever) and S2 (cantilever
+//! Linear structure validation: docs/validation.md S1 (static cantilever) and S2 (cantilever
 //! frequencies with lumped masses).
 
 mod common;
@@ -25,7 +25,7 @@ fn tip_solution(
     sol.nodes[tip]
 }
 
-/// VALIDATION.md S1: δ = PL³/(3EI), θ = ML/EI, φ = TL/GJ, exact for the cubic element with
+/// docs/validation.md S1: δ = PL³/(3EI), θ = ML/EI, φ = TL/GJ, exact for the cubic element with
 /// one element (1e-9 relative).
 #[test]
 fn s1_cantilever_tip_force_moment_torque_one_element() {
@@ -108,7 +108,7 @@ fn nearest(values: &[f64], target: f64) -> f64 {
         .expect("modes")
 }
 
-/// VALIDATION.md S2: ω_n = (β_nL)²√(EI/(mL⁴)), β_nL = 1.8751, 4.6941, 7.8548, and torsion
+/// docs/validation.md S2: ω_n = (β_nL)²√(EI/(mL⁴)), β_nL = 1.8751, 4.6941, 7.8548, and torsion
 /// (2n−1)(π/2)√(GJ/(I_p L²)): modes 1–2 within 1 %, mode 3 within 2 % at 20 elements,
 /// converging with refinement.
 #[test]

@@ -1,4 +1,4 @@
-//! Geometrically nonlinear statics of the co-rotational beam: VALIDATION.md N1–N5.
+//! Geometrically nonlinear statics of the co-rotational beam: docs/validation.md N1–N5.
 
 mod common;
 
@@ -34,8 +34,9 @@ fn tip_load(node: usize, force: Vector3<f64>, moment: Vector3<f64>) -> LoadCase 
     }
 }
 
-/// VALIDATION.md N1: cantilever elastica under a dead vertical tip load, k = PL²/EI (Mattiasson
-/// 1981 / Bisshopp & Drucker): w/L, (L−u)/L and tip rotation within 0.5 % at 20 elements.
+/// docs/validation.md N1: cantilever elastica under a dead vertical tip load, k = PL²/EI
+/// (Mattiasson 1981 / Bisshopp & Drucker): w/L, (L−u)/L and tip rotation within 0.5 % at 20
+/// elements.
 #[test]
 fn n1_elastica_dead_tip_load() {
     let cases = [
@@ -72,8 +73,8 @@ fn n1_elastica_dead_tip_load() {
     }
 }
 
-/// VALIDATION.md N2: a tip moment M = 2πEI/L rolls the cantilever into a full circle (tip back at
-/// the root within 1e-3·L at 20+ elements); M = πEI/L gives a half circle, tip at height 2L/π.
+/// docs/validation.md N2: a tip moment M = 2πEI/L rolls the cantilever into a full circle (tip back
+/// at the root within 1e-3·L at 20+ elements); M = πEI/L gives a half circle, tip at height 2L/π.
 #[test]
 fn n2_roll_up_under_tip_moment() {
     let (v, s) = elastica(20);
@@ -117,7 +118,7 @@ fn n2_roll_up_under_tip_moment() {
     assert!(x.norm() < 1e-3 * L, "tip {x:?}");
 }
 
-/// VALIDATION.md N3: Bathe & Bolourchi (1979) 45° bend, radius 100, unit square section,
+/// docs/validation.md N3: Bathe & Bolourchi (1979) 45° bend, radius 100, unit square section,
 /// E = 1e7, ν = 0, 8 elements, tip load 600 normal to its plane: tip displacements 13.4 and
 /// 23.5 in plane and 53.4 out of plane (Simo & Vu-Quoc 13.48, 23.48, 53.37), within 2 %.
 #[test]
@@ -151,7 +152,7 @@ fn n3_bathe_bolourchi_45_degree_bend() {
     );
 }
 
-/// VALIDATION.md N4: for loads 1e-6 of N1's the co-rotational solution equals the linear one
+/// docs/validation.md N4: for loads 1e-6 of N1's the co-rotational solution equals the linear one
 /// to 1e-6 relative.
 #[test]
 fn n4_small_load_limit_is_the_linear_solution() {
@@ -188,7 +189,7 @@ fn n4_small_load_limit_is_the_linear_solution() {
     }
 }
 
-/// VALIDATION.md N5: translating and rotating a deformed model as a whole (any large rotation)
+/// docs/validation.md N5: translating and rotating a deformed model as a whole (any large rotation)
 /// leaves every element's internal forces unchanged.
 #[test]
 fn n5_rigid_motion_leaves_internal_forces_unchanged() {

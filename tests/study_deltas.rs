@@ -106,7 +106,7 @@ fn scale_section(components: &[&str], property: SectionProperty, factor: f64) ->
 
 const WINGS: [&str; 2] = ["wing_right", "wing_left"];
 
-/// GBJ wing root box (reference-aircraft.md, η = 0): a = 2.250 m, b = 0.550 m, t = 9 mm.
+/// GBJ wing root box (docs/reference-aircraft.md, η = 0): a = 2.250 m, b = 0.550 m, t = 9 mm.
 fn root_box() -> ThinWalledBox {
     ThinWalledBox {
         width: 2.25,

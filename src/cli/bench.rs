@@ -19,7 +19,7 @@ use super::CliError;
 pub enum Benchmark {
     /// Co-rotational HALE wing: Newton iteration and time-step cost at 20/40/80/160 elements.
     Structure,
-    /// GBJ paper gust (reference-aircraft.md), linear and nonlinear: trim and gust-run times.
+    /// GBJ paper gust (docs/reference-aircraft.md), linear and nonlinear: trim and gust-run times.
     Gust,
 }
 

@@ -1,4 +1,4 @@
-//! Thin-walled box section properties (paper Eq. 2–5; reference-aircraft.md sizing rules).
+//! Thin-walled box section properties (paper Eq. 2–5; docs/reference-aircraft.md sizing rules).
 
 use super::stick::ThinWalledBox;
 
@@ -34,8 +34,8 @@ mod tests {
 
     #[test]
     fn gbj_wing_root_box_matches_the_table() {
-        // reference-aircraft.md, wing η = 0: a 2.250, b 0.550, t 9.00 mm → EA 3.578e9, EI1 2.352e8,
-        // EI2 2.103e9, GJ 2.658e8, structural mass 1.6·ρ·A = 225.8 kg/m.
+        // docs/reference-aircraft.md, wing η = 0: a 2.250, b 0.550, t 9.00 mm → EA 3.578e9, EI1
+        // 2.352e8, EI2 2.103e9, GJ 2.658e8, structural mass 1.6·ρ·A = 225.8 kg/m.
         let bx = ThinWalledBox {
             width: 2.25,
             height: 0.55,

@@ -104,7 +104,7 @@ pub fn rigid_airfoil(chord: f64, beam_x: f64) -> ValidatedModel {
     .expect("valid airfoil")
 }
 
-/// reference-aircraft.md baseline flight: sea level ISA, 140 m/s TAS, at load factor n.
+/// docs/reference-aircraft.md baseline flight: sea level ISA, 140 m/s TAS, at load factor n.
 pub fn gbj_flight(load_factor: f64) -> flexloads::analysis::FlightPoint {
     flexloads::analysis::FlightPoint {
         density: 1.225,
