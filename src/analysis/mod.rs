@@ -10,6 +10,7 @@ mod model_summary;
 mod request;
 mod step_check;
 mod trim;
+mod trim_tangent;
 
 pub use aeroelastic::{
     AeroForcing, AeroelasticError, AeroelasticModel, FlightPoint, STANDARD_GRAVITY, VlmCache,

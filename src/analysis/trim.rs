@@ -12,7 +12,7 @@ use nalgebra::{Vector3, Vector6};
 use serde::Serialize;
 
 use super::aeroelastic::{AeroelasticModel, state_at_rest};
-use crate::aero::{AeroState, Kinematics as AeroKinematics};
+use super::trim_tangent::{StripColouring, steady_strip_loads};
 use crate::structure::{
     Configuration, DynamicState, IterationCoefficients, Kinematics, NodalLoad, NonlinearStructure,
     log_map,
@@ -117,6 +117,8 @@ struct SteadyLoads {
     max_incidence: f64,
     /// The wing's effective angle ᾱ_w that sets the downwash at the tail [rad].
     wing_angle: Option<f64>,
+    /// Flow velocity at each strip's leading edge: the wing's downwash on the tail.
+    flow: Vec<Vector3<f64>>,
 }
 
 /// Steady strip loads (lags in equilibrium) as nodal loads, with the lag states.
@@ -126,50 +128,20 @@ fn steady_loads(
     kinematics: Kinematics,
     controls: &[f64],
 ) -> Result<SteadyLoads, TrimError> {
-    let (motions, _) = system.node_motions(state, kinematics);
-    let mode = match kinematics {
-        Kinematics::Linear => AeroKinematics::Linear,
-        Kinematics::Nonlinear => AeroKinematics::Nonlinear,
-    };
-    let mut gust = vec![Vector3::zeros(); system.aero.strips().len()];
-    let zeros = vec![0.0; system.aero.lag_state_count()];
     let aero_error = |e: crate::aero::StripError| TrimError::Aero(e.to_string());
-    let steady_lags = |gust: &[Vector3<f64>]| {
-        let probe = AeroState {
-            nodes: &motions,
-            accelerations: None,
-            lag: &zeros,
-            gust,
-            controls,
-            rotation_vectors: None,
-        };
-        system
-            .aero
-            .steady_lag_states(mode, &probe)
-            .map_err(aero_error)
-    };
-    let mut lag = steady_lags(&gust)?;
+    let mut flow = vec![Vector3::zeros(); system.aero.strips().len()];
+    let (mut loads, mut lag) =
+        steady_strip_loads(system, state, kinematics, controls, &flow).map_err(aero_error)?;
     // The wing's steady downwash on the tail: the wing strips do not feel it, so the lags
     // without it give the wing's angle, and the tail's lags are found again with it.
     let mut wing_angle = None;
     if let Some(d) = system.aero.downwash() {
         let angle = d.steady_wing_angle(&lag);
-        d.add_velocities(angle, system.aero.flight(), &mut gust);
-        lag = steady_lags(&gust)?;
+        d.add_velocities(angle, system.aero.flight(), &mut flow);
+        (loads, lag) =
+            steady_strip_loads(system, state, kinematics, controls, &flow).map_err(aero_error)?;
         wing_angle = Some(angle);
     }
-    let probe = AeroState {
-        nodes: &motions,
-        accelerations: None,
-        lag: &zeros,
-        gust: &gust,
-        controls,
-        rotation_vectors: None,
-    };
-    let loads = system
-        .aero
-        .evaluate(mode, &AeroState { lag: &lag, ..probe })
-        .map_err(aero_error)?;
     let dead = loads
         .nodal
         .iter()
@@ -191,6 +163,7 @@ fn steady_loads(
         nodal: loads.nodal,
         max_incidence,
         wing_angle,
+        flow,
     })
 }
 
@@ -345,6 +318,8 @@ fn trim_about(
         mirror_symmetric: false,
     };
     let reference = Configuration::reference(lin);
+    // Linear trims take the exact jig operator, nonlinear ones differences at the current shape.
+    let colouring = (kinematics == Kinematics::Nonlinear).then(|| StripColouring::new(system));
     let mut worst = f64::INFINITY;
     let mut last_wing_angle: Option<f64> = None;
     for it in 1..=options.max_iterations {
@@ -384,23 +359,33 @@ fn trim_about(
                 )
             }
         };
-        let links = if kinematics == Kinematics::Nonlinear {
-            &state.configuration
-        } else {
-            &reference
-        };
-        for (a, b, k) in system.aero_tangent(static_c, &|_, _| 1.0) {
-            if let (Some((ra, ba, _)), Some((rb, bb, _))) = (links.link(lin, a), links.link(lin, b))
-            {
-                s.pattern().add(&mut t, ra, rb, &(ba.transpose() * k * bb));
-            }
-        }
         let mut g = vec![0.0; s.dof_count()];
-        for (node, f) in system.control_derivative(0) {
-            if let Some((first, b, _)) = links.link(lin, node) {
-                let fr = b.transpose() * f;
-                for i in 0..6 {
-                    g[first + i] += fr[i];
+        if let Some(colouring) = &colouring {
+            // The tangent and the control column at the deformed state (follower lift).
+            let aero_error = |e: crate::aero::StripError| TrimError::Aero(e.to_string());
+            let flow = &steady.flow;
+            for (ra, rb, k) in colouring
+                .tangent(system, &state, &controls, flow)
+                .map_err(aero_error)?
+            {
+                s.pattern().add(&mut t, ra, rb, &k);
+            }
+            g = StripColouring::control_column(system, &state, &controls, 0, flow)
+                .map_err(aero_error)?;
+        } else {
+            for (a, b, k) in system.aero_tangent(static_c, &|_, _| 1.0) {
+                if let (Some((ra, ba, _)), Some((rb, bb, _))) =
+                    (reference.link(lin, a), reference.link(lin, b))
+                {
+                    s.pattern().add(&mut t, ra, rb, &(ba.transpose() * k * bb));
+                }
+            }
+            for (node, f) in system.control_derivative(0) {
+                if let Some((first, b, _)) = reference.link(lin, node) {
+                    let fr = b.transpose() * f;
+                    for i in 0..6 {
+                        g[first + i] += fr[i];
+                    }
                 }
             }
         }

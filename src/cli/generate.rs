@@ -15,6 +15,8 @@ pub enum ReferenceModel {
     Goland,
     /// The Patil–Hodges–Cesnik HALE wing (VALIDATION S4), clamped.
     Hale,
+    /// The very flexible aircraft of docs/reference-vfa.md (free flying).
+    Vfa,
 }
 
 #[derive(Debug, Args)]
@@ -28,6 +30,9 @@ pub struct GenerateArgs {
     /// Goland/HALE: number of beam elements along the span.
     #[arg(long, default_value_t = 20)]
     elements: usize,
+    /// VFA: beam elements per 4 m of wing (4 gives 16 per wing side, 2 the source's 8).
+    #[arg(long = "elements-per-4m", default_value_t = 4)]
+    elements_per_4m: usize,
 }
 
 pub fn run(args: &GenerateArgs) -> Result<ExitCode, CliError> {
@@ -35,6 +40,7 @@ pub fn run(args: &GenerateArgs) -> Result<ExitCode, CliError> {
         ReferenceModel::Gbj => reference::gbj(args.elements_per_interval),
         ReferenceModel::Goland => reference::goland(args.elements),
         ReferenceModel::Hale => reference::hale(args.elements),
+        ReferenceModel::Vfa => reference::vfa(args.elements_per_4m),
     };
     println!("{}", serde_json::to_string_pretty(&model)?);
     Ok(ExitCode::SUCCESS)

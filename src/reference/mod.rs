@@ -7,10 +7,12 @@
 mod gbj;
 mod goland;
 mod hale;
+mod vfa;
 
 pub use gbj::{gbj, gbj_fuselage_masses, gbj_station_tables};
 pub use goland::goland;
 pub use hale::hale;
+pub use vfa::vfa;
 
 use crate::model::{
     AeroStation, Airfoil, BeamElement, Boundary, Component, ComponentKind, LiftingSurface, Node,
@@ -87,3 +89,45 @@ impl UniformWing<'_> {
         }
     }
 }
+
+/// Mirror image of a component in the x–z plane (y → −y); ids and ordering unchanged.
+pub(crate) fn mirror(c: &Component, name: &str) -> Component {
+    let mut m = c.clone();
+    m.name = name.into();
+    for node in &mut m.nodes {
+        node.position = mirror_point(node.position);
+    }
+    for element in &mut m.elements {
+        element.orientation = mirror_point(element.orientation);
+    }
+    for mass in &mut m.masses {
+        mass.offset = mirror_point(mass.offset);
+        for (r, row) in mass.inertia.iter_mut().enumerate() {
+            for (col, value) in row.iter_mut().enumerate() {
+                if (r == 1) != (col == 1) {
+                    *value = 0.0 - *value;
+                }
+            }
+        }
+    }
+    for surface in &mut m.lifting_surfaces {
+        surface.name = name.into();
+        for station in &mut surface.stations {
+            station.leading_edge = mirror_point(station.leading_edge);
+        }
+    }
+    m
+}
+
+/// `0.0 - y` rather than `-y` so that points on the centre line keep y = +0.
+fn mirror_point([x, y, z]: [f64; 3]) -> [f64; 3] {
+    [x, 0.0 - y, z]
+}
+
+pub(crate) fn node_ref(component: &str, node: &str) -> NodeRef {
+    NodeRef {
+        component: component.into(),
+        node: node.into(),
+    }
+}
+

@@ -1,0 +1,159 @@
+//! The very flexible aircraft VFA (docs/reference-vfa.md; SHARPy's simple HALE, σ = 1.5): its
+//! generator against the tables, the linear and nonlinear trims at 10 m/s, the reference
+//! 1-cos gust linear and nonlinear (with and without structural damping) and the stability of
+//! the trimmed free aircraft from 6 to 14 m/s.
+
+use std::path::Path;
+
+use flexloads::analysis::{
+    AnalysisRequest, FlutterOptions, FreeFlutterOptions, KinematicsChoice, RunResult,
+    run_analysis, free_flutter_sweep,
+};
+use flexloads::model::{StickModel, ValidatedModel};
+use flexloads::reference::vfa;
+use flexloads::structure::Kinematics;
+
+fn example(name: &str) -> String {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples").join(name);
+    std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+fn model() -> ValidatedModel {
+    vfa(4).validate().expect("VFA validates")
+}
+
+/// The reference gust request (`examples/vfa-gust.json`) on the generated model.
+fn request(kinematics: KinematicsChoice, damping_ratio: f64) -> AnalysisRequest {
+    let mut r: AnalysisRequest =
+        serde_json::from_str(&example("vfa-gust.json")).expect("request parses");
+    r.kinematics = kinematics;
+    r.options.damping_ratio = damping_ratio;
+    r
+}
+
+fn run(kinematics: Kinematics, result: &[RunResult]) -> &RunResult {
+    result
+        .iter()
+        .find(|r| r.kinematics == kinematics)
+        .expect("run present")
+}
+
+#[test]
+fn the_shipped_example_is_the_generator_output() {
+    let shipped: StickModel = serde_json::from_str(&example("vfa.json")).expect("parses");
+    assert_eq!(shipped, vfa(4), "examples/vfa.json drifted from `flexloads generate vfa`");
+}
+
+/// docs/reference-vfa.md totals: 78.25 kg (wing 24.0, fuselage 2.0, fin 0.75, HTP 1.5, lumped
+/// 50.0); CG x = 0.4153 m, z = 0.1124 m, computed here from the same tables.
+#[test]
+fn mass_and_cg_are_the_tables() {
+    let m = model();
+    let p = flexloads::structure::LinearStructure::new(&m)
+        .expect("structure")
+        .mass_properties();
+    let dihedral = 20f64.to_radians();
+    let mass = 2.0 * 16.0 * 0.75 + 10.0 * 0.2 + 2.5 * 0.3 + 5.0 * 0.3 + 50.0;
+    let x = (2.0 * 5.0 + 0.75 * 10.0 + 1.5 * 10.0) / mass;
+    let z = (2.0 * 4.0 * 0.75 * 2.0 * dihedral.sin() + 0.75 * 1.25 + 1.5 * 2.5) / mass;
+    assert_eq!(mass, 78.25);
+    assert!((p.mass - mass).abs() <= 1e-6 * mass, "mass {}", p.mass);
+    let cg = p.cg;
+    assert!((cg.x - x).abs() <= 1e-6 * x, "CG x {} vs {x}", cg.x);
+    assert!(cg.y.abs() <= 1e-9, "CG y {}", cg.y);
+    assert!((cg.z - z).abs() <= 1e-6 * z, "CG z {} vs {z}", cg.z);
+    // The printed values of the reference, to their four decimals.
+    assert!((x - 0.4153).abs() < 5e-5 && (z - 0.1124).abs() < 5e-5);
+}
+
+/// Linear and nonlinear trims and the reference gust, both kinematics, with 2 % and without
+/// structural damping: every run completes, and the nonlinear 1-g shape is a large deflection.
+#[test]
+fn trims_and_gust_runs_complete_linear_and_nonlinear() {
+    let m = model();
+    for damping in [0.02, 0.0] {
+        let (result, _) =
+            run_analysis(&request(KinematicsChoice::Both, damping), &m).expect("VFA gust runs");
+        let (lin, nl) = (
+            run(Kinematics::Linear, &result.runs),
+            run(Kinematics::Nonlinear, &result.runs),
+        );
+        for r in [lin, nl] {
+            let t = &r.trim;
+            println!(
+                "ζ = {damping}, {:?}: α {:.3}°, HTP {:.3}°, {} iterations; diagnostics {:?}",
+                r.kinematics, t.angle_of_attack_deg, t.controls_deg[0].1, t.iterations,
+                r.diagnostics
+            );
+            assert!(((t.lift - t.weight) / t.weight).abs() < 1e-6, "{t:?}");
+            assert!(t.pitching_moment_about_cg.abs() < 1e-6 * t.weight, "{t:?}");
+            for s in &r.stations {
+                assert!(s.max.is_finite() && s.min.is_finite(), "{s:?}");
+            }
+        }
+        let root = |r: &RunResult| {
+            r.stations
+                .iter()
+                .find(|s| s.station == "wing_root_right")
+                .expect("root station")
+                .clone()
+        };
+        let tip = |r: &RunResult| {
+            r.tips
+                .iter()
+                .find(|t| t.tip == "wing_right_tip")
+                .expect("tip")
+                .clone()
+        };
+        let (rl, rn) = (root(lin), root(nl));
+        let (tl, tn) = (tip(lin), tip(nl));
+        println!(
+            "ζ = {damping}: root bending 1 g {:.1} / {:.1} N·m, peak {:.1} @ {:.2} s / {:.1} @ \
+             {:.2} s, Δ {:.1} N·m ({:.2} % of the peak); tip 1 g {:.3} / {:.3} m, peak {:.3} / \
+             {:.3} m",
+            rl.one_g,
+            rn.one_g,
+            rl.max,
+            rl.max_time,
+            rn.max,
+            rn.max_time,
+            rn.max - rl.max,
+            100.0 * (rn.max - rl.max) / rn.max,
+            tl.one_g,
+            tn.one_g,
+            tl.max,
+            tn.max
+        );
+        // A very flexible wing: the 1-g tip deflection is more than 10 % of the 16 m semi-span,
+        // and the gust raises the root bending above its 1-g value.
+        assert!(tn.one_g > 1.6 && tl.one_g > 1.6, "{tl:?} {tn:?}");
+        assert!(rn.max > rn.one_g && rl.max > rl.one_g);
+    }
+}
+
+/// The stability of the trimmed free aircraft from 6 to 14 m/s, about the jig and about the
+/// deformed 1-g shape: every speed trims and is analysed.
+#[test]
+fn stability_sweep_from_6_to_14_metres_per_second() {
+    let m = model();
+    for kinematics in [Kinematics::Linear, Kinematics::Nonlinear] {
+        let o = FreeFlutterOptions {
+            kinematics,
+            ..FreeFlutterOptions::new(FlutterOptions {
+                vlm: true,
+                modes: 20,
+                structural_damping: 0.02,
+                ..FlutterOptions::new(1.225, 6.0, 14.0, 5)
+            })
+        };
+        let r = free_flutter_sweep(&m, &o).expect("VFA stability sweep");
+        assert_eq!(r.points.len(), 5, "{kinematics:?}");
+        for p in &r.points {
+            println!(
+                "{kinematics:?} {} m/s: α {:.3}°, short period {:?}, Dutch roll {:?}, stable {}",
+                p.speed, p.trim.angle_of_attack_deg, p.short_period, p.dutch_roll, p.stable
+            );
+            assert!(p.short_period.is_some(), "{kinematics:?} {} m/s", p.speed);
+        }
+    }
+}
