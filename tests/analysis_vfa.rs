@@ -157,3 +157,85 @@ fn stability_sweep_from_6_to_14_metres_per_second() {
         }
     }
 }
+
+/// The 1-g shape of the right wing, linear (about the jig) and nonlinear, in the body frame:
+/// the nonlinear trim converges from the jig, and its wing is no longer the jig's. Prints the
+/// front view (y, z of every wing node, jig-relative body frame) that `docs/figures/` draws.
+#[test]
+fn one_g_shape_of_the_right_wing() {
+    use flexloads::analysis::{AeroelasticModel, FlightPoint, STANDARD_GRAVITY, TrimOptions, trim};
+    let m = model();
+    let flight = FlightPoint {
+        density: 1.225,
+        airspeed: 10.0,
+        load_factor: 1.0,
+        gravity: STANDARD_GRAVITY,
+    };
+    let system = AeroelasticModel::new(&m, flight, 0.02, true).expect("aeroelastic VFA");
+    let lin = &system.structure.linear;
+    // Component 1 is the right wing (`reference::vfa` order: fuselage, wing_right, …).
+    let wing: Vec<usize> = (0..lin.positions.len())
+        .filter(|&i| m.topology().nodes[i].component == 1)
+        .collect();
+    assert_eq!(wing.len(), 17, "16 elements on the right wing");
+    for kinematics in [Kinematics::Linear, Kinematics::Nonlinear] {
+        let t = trim(&system, kinematics, &TrimOptions::default()).expect("trims");
+        let support = lin.cg_reference_block().expect("support");
+        let reference = lin.dofs.owners[support];
+        // Body frame: positions relative to the support node, turned back by its rotation.
+        let r = match kinematics {
+            Kinematics::Nonlinear => t.state.configuration.nodes[reference].r,
+            Kinematics::Linear => nalgebra::Matrix3::identity(),
+        };
+        let x0 = t.state.configuration.nodes[reference].x;
+        let shape: Vec<(f64, f64)> = wing
+            .iter()
+            .map(|&i| {
+                let p = r.transpose() * (t.state.configuration.nodes[i].x - x0)
+                    + lin.positions[reference];
+                (p.y, p.z)
+            })
+            .collect();
+        println!("{kinematics:?} 1-g right wing (y, z) [m]: {shape:?}");
+        let tip = shape[shape.len() - 1];
+        let jig_tip = lin.positions[wing[wing.len() - 1]];
+        // The linear tip moves straight up the jig normal; the nonlinear one also moves inboard.
+        match kinematics {
+            Kinematics::Linear => assert!(tip.1 - jig_tip.z > 1.6),
+            Kinematics::Nonlinear => assert!(tip.0 < jig_tip.y - 0.1 && tip.1 - jig_tip.z > 1.6),
+        }
+    }
+}
+
+/// The softest wing of the VFA study (Î₁₁ = 0.25) trims linearly: the re-expansion of the linear
+/// trim at its own attitude is a fixed point that contracts by only ≈ 0.12 per pass there, and
+/// the secant on it settles where the plain update had not in 8 passes (last change 1.7e-7°).
+#[test]
+fn soft_wing_linear_trim_settles_its_attitude() {
+    use flexloads::analysis::{AeroelasticModel, FlightPoint, STANDARD_GRAVITY, TrimOptions, trim};
+    use flexloads::study::{DesignDelta, apply};
+    let soft = apply(
+        &vfa(4),
+        &[DesignDelta::WingStiffness {
+            components: vec![],
+            normalised_i11: 0.25,
+        }],
+    )
+    .expect("stiffness delta")
+    .model
+    .validate()
+    .expect("valid");
+    let flight = FlightPoint {
+        density: 1.225,
+        airspeed: 10.0,
+        load_factor: 1.0,
+        gravity: STANDARD_GRAVITY,
+    };
+    let system = AeroelasticModel::new(&soft, flight, 0.02, true).expect("aeroelastic VFA");
+    for kinematics in [Kinematics::Linear, Kinematics::Nonlinear] {
+        let t = trim(&system, kinematics, &TrimOptions::default()).expect("soft VFA trims");
+        let r = &t.report;
+        println!("Î₁₁ 0.25 {kinematics:?}: {r:?}");
+        assert!(((r.lift - r.weight) / r.weight).abs() < 1e-6, "{r:?}");
+    }
+}

@@ -203,8 +203,10 @@ pub fn trim(
     let mut t = trim_about(system, kinematics, options, n, None)?;
     let mut iterations = t.report.iterations;
     let mut last_rotation = f64::INFINITY;
+    let mut attitude = t.report.angle_of_attack_deg.to_radians();
+    // The previous expansion attitude and its misfit g(a) = α(a) − a, for the secant.
+    let mut previous: Option<(f64, f64)> = None;
     for _ in 0..LINEARISATION_PASSES {
-        let attitude = t.report.angle_of_attack_deg.to_radians();
         let reference = system
             .linearised_at(attitude, &t.controls)
             .map_err(|e| TrimError::Aero(e.to_string()))?;
@@ -218,6 +220,19 @@ pub fn trim(
         if rotation.abs() <= ATTITUDE_TOLERANCE {
             return Ok(t);
         }
+        // Fixed point a = α(a): the plain update a + g contracts by the ratio of successive
+        // misfits (0.05 for GBJ, 0.12 for a soft VFA wing); the secant on g converges
+        // superlinearly and falls back to the plain update when the slope is degenerate.
+        let step = match previous {
+            Some((a, g)) if rotation != g => {
+                let slope = (rotation - g) / (attitude - a);
+                let secant = -rotation / slope;
+                if secant.is_finite() { secant } else { rotation }
+            }
+            _ => rotation,
+        };
+        previous = Some((attitude, rotation));
+        attitude += step;
     }
     Err(TrimError::AttitudeNotSettled {
         passes: LINEARISATION_PASSES,
