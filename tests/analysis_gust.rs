@@ -369,3 +369,33 @@ fn linear_slaves_follow_their_masters_to_first_order() {
         "linear {lmax}/{lmin} against nonlinear {nmax}/{nmin}"
     );
 }
+
+/// issue 19 E: past the flutter speed (GBJ at 600 m/s TAS, sea level) the linear gust response
+/// grows without bound after the gust has passed; the run ends as a failure that says so, not
+/// as a "result" of 1e20 N·m.
+#[test]
+fn past_the_flutter_speed_the_run_ends_unstable() {
+    use flexloads::analysis::{AnalysisRequest, KinematicsChoice, run_analysis};
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/gbj-paper-gust.json");
+    let text = std::fs::read_to_string(path).expect("example request");
+    let mut request: AnalysisRequest = serde_json::from_str(&text).expect("parses");
+    request.flight.airspeed = 600.0;
+    request.kinematics = KinematicsChoice::Linear;
+    request.options.duration = 1.0;
+    let model = gbj(2).validate().expect("GBJ");
+    match run_analysis(&request, &model) {
+        Ok((result, _)) => panic!(
+            "a run past flutter ended as a result: {:?}",
+            result.runs.first().map(|r| &r.stations[0])
+        ),
+        Err(e) => {
+            let message = e.to_string();
+            println!("{message}");
+            assert!(
+                message.contains("unstable at this flight point"),
+                "{message}"
+            );
+        }
+    }
+}

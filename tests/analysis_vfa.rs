@@ -7,14 +7,16 @@ use std::path::Path;
 
 use flexloads::analysis::{
     AnalysisRequest, FlutterOptions, FreeFlutterOptions, KinematicsChoice, RunResult,
-    run_analysis, free_flutter_sweep,
+    free_flutter_sweep, run_analysis,
 };
 use flexloads::model::{StickModel, ValidatedModel};
 use flexloads::reference::vfa;
 use flexloads::structure::Kinematics;
 
 fn example(name: &str) -> String {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples").join(name);
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("examples")
+        .join(name);
     std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
@@ -41,7 +43,11 @@ fn run(kinematics: Kinematics, result: &[RunResult]) -> &RunResult {
 #[test]
 fn the_shipped_example_is_the_generator_output() {
     let shipped: StickModel = serde_json::from_str(&example("vfa.json")).expect("parses");
-    assert_eq!(shipped, vfa(4), "examples/vfa.json drifted from `flexloads generate vfa`");
+    assert_eq!(
+        shipped,
+        vfa(4),
+        "examples/vfa.json drifted from `flexloads generate vfa`"
+    );
 }
 
 /// docs/reference-vfa.md totals: 78.25 kg (wing 24.0, fuselage 2.0, fin 0.75, HTP 1.5, lumped
@@ -82,7 +88,10 @@ fn trims_and_gust_runs_complete_linear_and_nonlinear() {
             let t = &r.trim;
             println!(
                 "ζ = {damping}, {:?}: α {:.3}°, HTP {:.3}°, {} iterations; diagnostics {:?}",
-                r.kinematics, t.angle_of_attack_deg, t.controls_deg[0].1, t.iterations,
+                r.kinematics,
+                t.angle_of_attack_deg,
+                t.controls_deg[0].1,
+                t.iterations,
                 r.diagnostics
             );
             assert!(((t.lift - t.weight) / t.weight).abs() < 1e-6, "{t:?}");
@@ -207,9 +216,11 @@ fn one_g_shape_of_the_right_wing() {
     }
 }
 
-/// The softest wing of the VFA study (Î₁₁ = 0.25) trims linearly: the re-expansion of the linear
-/// trim at its own attitude is a fixed point that contracts by only ≈ 0.12 per pass there, and
-/// the secant on it settles where the plain update had not in 8 passes (last change 1.7e-7°).
+/// The softest wing of the VFA study (Î₁₁ = 0.25) trims, linear and nonlinear. Linear: the
+/// re-expansion at its own attitude is a fixed point that contracts by only ≈ 0.12 per pass,
+/// and the secant on it settles where the plain update had not in 8 passes (last change
+/// 1.7e-7°). Nonlinear: from the rigidly turned jig, by continuation in the load factor (16
+/// stages; strip incidence up to 12°), where Newton from the jig had diverged.
 #[test]
 fn soft_wing_linear_trim_settles_its_attitude() {
     use flexloads::analysis::{AeroelasticModel, FlightPoint, STANDARD_GRAVITY, TrimOptions, trim};

@@ -114,6 +114,17 @@ pub enum GustRunError {
     Integration { time: f64, source: NonlinearError },
     #[error("strip aerodynamics failed at t = {time:.4} s: {message}")]
     Aero { time: f64, message: String },
+    #[error(
+        "unstable at this flight point: after the gust has left the aircraft the bending moment \
+         keeps growing, to {growth:.3e} times its largest change during the gust at t = \
+         {time:.3} s (station {station}); the speed is past a flutter or divergence speed of the \
+         model, or its trimmed flight is unstable (see `flexloads flutter`)"
+    )]
+    Unstable {
+        time: f64,
+        growth: f64,
+        station: String,
+    },
     #[error("the model has no monitoring stations")]
     NoStations,
     #[error("invalid run options: {0}")]
@@ -235,6 +246,7 @@ pub fn gust_response(
     let mut tail_downwash: Vec<f64> = forcing.tail_downwash(state.time).into_iter().collect();
     let steps = (options.duration / options.step).round() as usize;
     let (mut iterations, mut worst) = (0, 0.0_f64);
+    let mut growth = GrowthMonitor::new(&gust, system.aero.strips().jig_positions());
     for _ in 0..steps {
         let (next, report) = solver
             .step(&state, &mut forcing)
@@ -264,6 +276,7 @@ pub fn gust_response(
         record(&mut histories, &state);
         motion.record(lin, &state);
         tail_downwash.extend(forcing.tail_downwash(state.time));
+        growth.check(state.time, &histories)?;
     }
     let peaks = histories.iter().map(|h| peaks_of(h, &times)).collect();
     Ok(GustResponse {
@@ -282,6 +295,57 @@ pub fn gust_response(
             symmetric_half: solver.solves_in_symmetric_subspace(),
         },
     })
+}
+
+/// A free response larger than this many times the largest change of the gust's forced
+/// response is growing without bound: a stable aircraft's free response after a gust decays
+/// (its first overshoot stays well below the forced peak), an unstable one grows exponentially.
+const UNSTABLE_GROWTH: f64 = 10.0;
+
+/// Watches the bending moments for a response that grows once the gust has left the aircraft.
+struct GrowthMonitor {
+    /// Time at which the gust's tail passes the aftmost node [s].
+    gust_exit: f64,
+    /// Largest |M − M_1g| over the stations while the gust acts [N·m].
+    forced: f64,
+}
+
+impl GrowthMonitor {
+    fn new(gust: &GustEncounter, jig: &[Vector3<f64>]) -> Self {
+        let aft = jig.iter().map(|x| x.x).fold(f64::NEG_INFINITY, f64::max);
+        GrowthMonitor {
+            gust_exit: gust.delay(aft) + gust.duration(),
+            forced: 0.0,
+        }
+    }
+
+    fn check(&mut self, time: f64, histories: &[StationHistory]) -> Result<(), GustRunError> {
+        let mut largest = (0.0_f64, 0);
+        for (i, h) in histories.iter().enumerate() {
+            let (Some(first), Some(last)) = (h.bending_moment.first(), h.bending_moment.last())
+            else {
+                continue;
+            };
+            let d = (last - first).abs();
+            // A NaN deviation is a response that left the numbers: as large as can be.
+            let d = if d.is_finite() { d } else { f64::INFINITY };
+            if d > largest.0 {
+                largest = (d, i);
+            }
+        }
+        if time <= self.gust_exit {
+            self.forced = self.forced.max(largest.0);
+            return Ok(());
+        }
+        if self.forced > 0.0 && largest.0 > UNSTABLE_GROWTH * self.forced {
+            return Err(GustRunError::Unstable {
+                time,
+                growth: largest.0 / self.forced,
+                station: histories[largest.1].name.clone(),
+            });
+        }
+        Ok(())
+    }
 }
 
 fn peaks_of(h: &StationHistory, times: &[f64]) -> StationPeaks {

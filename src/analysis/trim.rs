@@ -15,7 +15,7 @@ use super::aeroelastic::{AeroelasticModel, state_at_rest};
 use super::trim_tangent::{StripColouring, steady_strip_loads};
 use crate::structure::{
     Configuration, DynamicState, IterationCoefficients, Kinematics, NodalLoad, NonlinearStructure,
-    log_map,
+    exp_map, log_map,
 };
 
 /// Settings of the trim solution.
@@ -195,8 +195,11 @@ pub fn trim(
 ) -> Result<TrimState, TrimError> {
     let n = system.flight.load_factor;
     if kinematics == Kinematics::Nonlinear {
-        return match trim_about(system, kinematics, options, n, None) {
-            Err(TrimError::NotConverged { .. }) if n != 0.0 => continued_trim(system, options),
+        let start = rigid_start(system, options, n);
+        return match trim_about(system, kinematics, options, n, start.as_ref()) {
+            Err(TrimError::NotConverged { .. } | TrimError::Singular(_)) if n != 0.0 => {
+                continued_trim(system, options)
+            }
             done => done,
         };
     }
@@ -240,6 +243,9 @@ pub fn trim(
     })
 }
 
+/// Largest node rotation of one nonlinear trim iteration [rad].
+const MAX_ROTATION_STEP: f64 = 0.25;
+
 /// Load-factor stages of a nonlinear trim that did not converge from the jig in one go.
 const CONTINUATION_STAGES: [usize; 2] = [4, 16];
 
@@ -257,6 +263,9 @@ fn continued_trim(
         let mut iterations = 0;
         for k in 1..=stages {
             let factor = n * k as f64 / stages as f64;
+            if reached.is_none() {
+                reached = rigid_start(system, options, factor);
+            }
             match trim_about(
                 system,
                 Kinematics::Nonlinear,
@@ -281,6 +290,35 @@ fn continued_trim(
         }
     }
     Err(failure.unwrap_or(TrimError::Singular("no continuation stage")))
+}
+
+/// The start of a nonlinear trim: the jig turned rigidly (exactly, about the support node) to
+/// the attitude and control setting of the linear trim about the jig. Newton turning the jig
+/// itself adds the translations of that rotation linearly, which stretches the stiff fuselage
+/// and tail by the square of the attitude (1e5 N on VFA at 4°); `None` when the linear trim
+/// does not exist, and Newton starts from the jig.
+fn rigid_start(
+    system: &AeroelasticModel,
+    options: &TrimOptions,
+    load_factor: f64,
+) -> Option<TrimState> {
+    let linear = trim_about(system, Kinematics::Linear, options, load_factor, None).ok()?;
+    let s = &system.structure;
+    let lin = &s.linear;
+    let block = lin.cg_reference_block()?;
+    let pivot = lin.positions[lin.dofs.owners[block]];
+    let turn = exp_map(&linear.state.rotations[block]);
+    let mut configuration = Configuration::reference(lin);
+    for (node, x) in configuration.nodes.iter_mut().zip(&lin.positions) {
+        node.x = pivot + turn * (x - pivot);
+        node.r = turn;
+    }
+    let blocks = lin.dofs.owners.len();
+    Some(TrimState {
+        kinematics: Kinematics::Nonlinear,
+        state: state_at_rest(s, configuration, vec![Vector3::zeros(); blocks]),
+        ..linear
+    })
 }
 
 /// Trims at load factor `load_factor` about the expansion point of `system` (its attitude and
@@ -456,7 +494,24 @@ fn trim_about(
             ));
         }
         let d_control = (-rz - dot(&k_row, &x1)) / denominator;
-        let dq: Vec<f64> = x1.iter().zip(&x2).map(|(a, b)| a + b * d_control).collect();
+        let mut dq: Vec<f64> = x1.iter().zip(&x2).map(|(a, b)| a + b * d_control).collect();
+        let mut d_control = d_control;
+        if kinematics == Kinematics::Nonlinear {
+            // Damped Newton: the linear prediction of a soft wing's first step can turn its
+            // tip by more than a radian; the step is shortened along the Newton direction so
+            // that no node turns by more than MAX_ROTATION_STEP (convergence is still tested
+            // on the full residual).
+            let largest = dq
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| i % 6 >= 3)
+                .fold(0.0_f64, |m, (_, x)| m.max(x.abs()));
+            if largest > MAX_ROTATION_STEP {
+                let scale = MAX_ROTATION_STEP / largest;
+                dq.iter_mut().for_each(|x| *x *= scale);
+                d_control *= scale;
+            }
+        }
         controls[0] += d_control;
         apply(s, &mut state, &dq, kinematics);
     }

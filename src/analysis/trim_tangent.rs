@@ -44,7 +44,9 @@ pub(super) fn steady_strip_loads(
         rotation_vectors: None,
     };
     let lag = system.aero.steady_lag_states(mode, &probe)?;
-    let loads = system.aero.evaluate(mode, &AeroState { lag: &lag, ..probe })?;
+    let loads = system
+        .aero
+        .evaluate(mode, &AeroState { lag: &lag, ..probe })?;
     Ok((loads, lag))
 }
 
@@ -143,7 +145,9 @@ impl StripColouring {
                         continue;
                     };
                     let d = b.transpose() * ((fp - fm) / (2.0 * h));
-                    let block = blocks.entry((first, 6 * column)).or_insert_with(Matrix6::zeros);
+                    let block = blocks
+                        .entry((first, 6 * column))
+                        .or_insert_with(Matrix6::zeros);
                     for i in 0..6 {
                         block[(i, dof)] -= d[i];
                     }

@@ -130,4 +130,3 @@ pub(crate) fn node_ref(component: &str, node: &str) -> NodeRef {
         node: node.into(),
     }
 }
-

@@ -152,7 +152,12 @@ pub fn vfa(elements_per_4m: usize) -> StickModel {
     let outer = Vector3::new(0.0, dihedral.cos(), dihedral.sin());
 
     let mut wing_points = vec![Vector3::zeros()];
-    wing_points.extend(line(Vector3::zeros(), Vector3::y(), WING_INNER_LENGTH, 3 * n));
+    wing_points.extend(line(
+        Vector3::zeros(),
+        Vector3::y(),
+        WING_INNER_LENGTH,
+        3 * n,
+    ));
     let kink = wing_points[3 * n];
     wing_points.extend(line(kink, outer, WING_OUTER_LENGTH, n));
     let mut wing_orientations = vec![[0.0, 0.0, 1.0]; 3 * n];
