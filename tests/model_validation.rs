@@ -657,15 +657,24 @@ fn non_positive_lumped_mass() {
 
 #[test]
 fn non_physical_lumped_mass_inertia() {
-    // Principal moments 100, 100, 900 violate I1 + I2 >= I3.
-    let mut m = gbj(1);
-    m.components[ENGINE_RIGHT].masses[0].inertia =
-        [[100.0, 0.0, 0.0], [0.0, 100.0, 0.0], [0.0, 0.0, 900.0]];
-    expect_issue(
-        m,
-        "non_physical_inertia",
-        "$.components[6].masses[0].inertia",
-    );
+    // A lumped idealisation that is no rigid body's inertia (principal moments 100, 100, 900
+    // violate I1 + I2 >= I3; a Nastran CONM2 with only I33 does the same) is accepted with a
+    // warning naming the path: its mass matrix is positive semi-definite.
+    let warned = |inertia: [[f64; 3]; 3]| {
+        let mut m = gbj(1);
+        m.components[ENGINE_RIGHT].masses[0].inertia = inertia;
+        let v = m.validate().expect("a lumped idealisation validates");
+        assert!(
+            v.warnings()
+                .iter()
+                .any(|w| w.code == "not_a_rigid_body_inertia"
+                    && w.path == "$.components[6].masses[0].inertia"),
+            "{:?}",
+            v.warnings()
+        );
+    };
+    warned([[100.0, 0.0, 0.0], [0.0, 100.0, 0.0], [0.0, 0.0, 900.0]]);
+    warned([[0.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 900.0]]);
 
     // A rotated (full) tensor with principal moments 1, 1, 5: the check must not depend on axes.
     let c = std::f64::consts::FRAC_1_SQRT_2;
@@ -674,15 +683,9 @@ fn non_physical_lumped_mass_inertia() {
     let j: [[f64; 3]; 3] = std::array::from_fn(|a| {
         std::array::from_fn(|b| (0..3).map(|k| r[a][k] * d[k] * r[b][k]).sum())
     });
-    let mut m = gbj(1);
-    m.components[ENGINE_RIGHT].masses[0].inertia = j;
-    expect_issue(
-        m,
-        "non_physical_inertia",
-        "$.components[6].masses[0].inertia",
-    );
+    warned(j);
 
-    // A negative principal moment.
+    // A negative principal moment is an error.
     let mut m = gbj(1);
     m.components[ENGINE_RIGHT].masses[0].inertia =
         [[-10.0, 0.0, 0.0], [0.0, 900.0, 0.0], [0.0, 0.0, 900.0]];

@@ -4,6 +4,7 @@
 mod bench;
 mod flutter;
 mod generate;
+mod import;
 mod model;
 mod plot;
 mod run;
@@ -32,6 +33,11 @@ enum Command {
     },
     /// Write a reference model (GBJ aircraft, Goland or HALE wing) as JSON.
     Generate(generate::GenerateArgs),
+    /// Convert another format (Nastran bulk data) into a stick model.
+    Import {
+        #[command(subcommand)]
+        command: import::ImportCommand,
+    },
     /// Trim and run a gust analysis (linear, nonlinear or both) from a request file.
     Run(run::RunArgs),
     /// Flutter and divergence of a clamped model over a speed sweep (and nonlinear flutter).
@@ -127,6 +133,7 @@ pub fn run(cli: Cli) -> Result<ExitCode, CliError> {
                 },
         } => model::summary(&file, format == OutputFormat::Table, modes),
         Command::Generate(args) => generate::run(&args),
+        Command::Import { command } => import::run(&command),
         Command::Bench(args) => bench::run(&args),
         Command::Run(args) => run::run(&args),
         Command::Study(args) => study::run(&args),

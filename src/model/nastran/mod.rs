@@ -6,8 +6,11 @@
 //!
 //! The reader keeps every card; which ones a later stage supports is for that stage to say.
 
+mod aero;
+mod aero_cards;
 mod card;
 mod cards;
+pub mod components;
 mod coord;
 mod deck;
 mod error;
@@ -15,7 +18,11 @@ mod field;
 mod include;
 mod line;
 mod mass;
+mod members;
 mod model;
+mod monitoring;
+pub mod stick;
+mod surfaces;
 
 pub use card::{Card, FieldSpan};
 pub use cards::{BarOrientation, Cbar, Components, Conm2, Grid, Mat1, Pbar, Rbe2};

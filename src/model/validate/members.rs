@@ -129,8 +129,24 @@ impl Validator {
         let (a, b, c) = (e[0], e[1], e[2]);
         let triangle =
             a + b >= c - 1e-9 * scale && a + c >= b - 1e-9 * scale && b + c >= a - 1e-9 * scale;
-        if lo < -1e-9 * hi.abs().max(scale) || !triangle {
-            self.error(path.into(), "non_physical_inertia", "a positive semi-definite inertia tensor whose principal moments satisfy the triangle inequality", format!("principal moments {a:.6e}, {b:.6e}, {c:.6e}"));
+        let moments = format!("principal moments {a:.6e}, {b:.6e}, {c:.6e}");
+        if lo < -1e-9 * hi.abs().max(scale) {
+            self.error(
+                path.into(),
+                "non_physical_inertia",
+                "a positive semi-definite inertia tensor",
+                moments,
+            );
+        } else if !triangle {
+            // A lumped idealisation (e.g. a Nastran CONM2 with I22 only) is no rigid body's
+            // inertia, but its mass matrix is positive semi-definite: accepted, and said.
+            self.warning(
+                path.into(),
+                "not_a_rigid_body_inertia",
+                "principal moments that satisfy the triangle inequality (a rigid body's); accepted \
+                 as a lumped idealisation",
+                moments,
+            );
         }
     }
 

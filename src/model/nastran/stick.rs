@@ -1,0 +1,333 @@
+//! A Nastran deck as a `flexloads/stick-model/1` document: GRID → nodes, CBAR → beams, CONM2 →
+//! lumped masses, RBE2 → rigid connections, SPC → clamps, CAERO1/AESURF → lifting surfaces,
+//! MONPNT1 → monitoring stations. Every card is converted, refused, or reported as unused.
+
+use std::collections::{BTreeMap, BTreeSet};
+
+use super::aero::{Carrier, lifting_surfaces};
+use super::aero_cards::read_aero;
+pub use super::components::ComponentMap;
+use super::components::plan;
+use super::deck::BulkDeck;
+use super::error::{NastranError, Warning};
+use super::members::{clamped, lumped_mass, orientation, rigid_links, section};
+use super::model::StructuralModel;
+use super::monitoring::{Beam, stations};
+use crate::model::{
+    BeamElement, Boundary, Component, Connection, ConnectionKind, Node, NodeRef,
+    STICK_MODEL_SCHEMA, StickModel, UnitSystem,
+};
+
+/// Cards the conversion reads.
+const CONVERTED: [&str; 18] = [
+    "GRID", "CORD2R", "CORD1R", "CBAR", "PBAR", "MAT1", "CONM2", "RBE2", "SPC", "SPC1", "CAERO1",
+    "PAERO1", "AEFACT", "AESURF", "AELIST", "MONPNT1", "AECOMP", "SET1",
+];
+
+const SPLINES: &str = "splines are not imported: each strip follows the beam of its component";
+const SOLUTION: &str = "solution and output requests are not imported";
+
+/// Cards knowingly not used (a warning each), with the reason.
+const NOT_IMPORTED: [(&str, &str); 23] = [
+    (
+        "DMI",
+        "direct matrix input is not imported (a W2GJ camber/twist downwash is lost: the stations \
+         are flat, with zero twist and zero-lift angle)",
+    ),
+    ("SPLINE1", SPLINES),
+    ("SPLINE2", SPLINES),
+    ("SPLINE4", SPLINES),
+    ("SPLINE5", SPLINES),
+    ("SPLINE6", SPLINES),
+    ("SPLINE7", SPLINES),
+    ("SET2", SPLINES),
+    ("AERO", "reference values are not imported"),
+    ("AEROS", "reference values are not imported"),
+    (
+        "AESTAT",
+        "trim variables are the stick model's angle of attack and control surfaces",
+    ),
+    (
+        "AEPARM",
+        "trim variables are the stick model's angle of attack and control surfaces",
+    ),
+    ("AELINK", "control surface links are not imported"),
+    ("AECOMPL", "only AECOMP of type SET1 is used, by MONPNT1"),
+    ("TRIM", SOLUTION),
+    ("MKAERO1", SOLUTION),
+    ("MKAERO2", SOLUTION),
+    ("FLFACT", SOLUTION),
+    ("FLUTTER", SOLUTION),
+    ("GUST", SOLUTION),
+    ("EIGR", SOLUTION),
+    ("EIGRL", SOLUTION),
+    ("PARAM", SOLUTION),
+];
+
+/// Why a deck cannot become a stick model.
+#[derive(Debug, thiserror::Error)]
+pub enum ImportError {
+    /// A card that cannot be read or converted (file, line, card and why).
+    #[error(transparent)]
+    Nastran(#[from] NastranError),
+    /// A mapping document that is malformed or inconsistent with the deck.
+    #[error("components mapping {path}: {message}")]
+    Mapping { path: String, message: String },
+}
+
+/// How to convert.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ImportOptions {
+    /// Model name (default: the mapping's, else "Nastran import").
+    pub name: Option<String>,
+    /// Components by the mapping document; inferred without one.
+    pub components: Option<ComponentMap>,
+}
+
+/// The converted model and what the conversion noticed on the way.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Imported {
+    pub model: StickModel,
+    pub warnings: Vec<Warning>,
+}
+
+/// Converts a deck (all its files already merged) into a stick model in SI (the deck's units
+/// are taken as SI: m, kg, N).
+pub fn import_stick_model(
+    deck: &BulkDeck,
+    options: &ImportOptions,
+) -> Result<Imported, ImportError> {
+    let mut warnings = card_policy(deck)?;
+    let model = StructuralModel::from_deck(deck)?;
+    warnings.extend(model.warnings.iter().cloned());
+    for g in model.grids.values() {
+        if g.seid != 0 || g.cd < 0 {
+            return Err(NastranError::Card {
+                at: g.origin.clone(),
+                card: format!("GRID {}", g.id),
+                message: "superelements and fluid grids (SEID ≠ 0, CD = −1) are not imported"
+                    .into(),
+            }
+            .into());
+        }
+    }
+    let clamps = clamped(deck, &model)?;
+    let links = rigid_links(deck, &model)?;
+    let mut nodes: BTreeSet<i64> = clamps.clone();
+    nodes.extend(model.cbar.values().flat_map(|b| [b.ga, b.gb]));
+    nodes.extend(links.iter().flat_map(|l| [l.1, l.2]));
+    nodes.extend(model.conm2.values().map(|m| m.g));
+    unused_grids(&model, &nodes, &mut warnings);
+    let planned = plan(&model, &nodes, options.components.as_ref())?;
+    let mut owner: BTreeMap<i64, usize> = BTreeMap::new();
+    for (ci, p) in planned.iter().enumerate() {
+        owner.extend(p.grids.iter().map(|g| (*g, ci)));
+    }
+    let names: Vec<String> = planned.iter().map(|p| p.name.clone()).collect();
+    let mut components: Vec<Component> = planned
+        .iter()
+        .map(|p| Component {
+            name: p.name.clone(),
+            kind: p.kind,
+            nodes: p
+                .grids
+                .iter()
+                .map(|g| Node {
+                    id: g.to_string(),
+                    position: model.grid_position(*g).unwrap_or_default(),
+                })
+                .collect(),
+            elements: Vec::new(),
+            masses: Vec::new(),
+            lifting_surfaces: Vec::new(),
+        })
+        .collect();
+    let mut beams = Vec::new();
+    for bar in model.cbar.values() {
+        let (a, b) = (owner[&bar.ga], owner[&bar.gb]);
+        if a != b {
+            return Err(NastranError::Card {
+                at: bar.origin.clone(),
+                card: format!("CBAR {}", bar.eid),
+                message: format!(
+                    "it joins GRID {} of component \"{}\" and GRID {} of \"{}\"; a beam lies in \
+                     one component (components meet at RBE2s)",
+                    bar.ga, names[a], bar.gb, names[b]
+                ),
+            }
+            .into());
+        }
+        components[a].elements.push(BeamElement {
+            id: bar.eid.to_string(),
+            nodes: [bar.ga.to_string(), bar.gb.to_string()],
+            orientation: orientation(bar, &model)?,
+            section: section(bar, &model, deck, &mut warnings)?,
+        });
+        beams.push(Beam {
+            component: a,
+            eid: bar.eid,
+            ends: [bar.ga, bar.gb],
+        });
+    }
+    for m in model.conm2.values() {
+        if let Some(lm) = lumped_mass(m, &model, &mut warnings)? {
+            components[owner[&m.g]].masses.push(lm);
+        }
+    }
+    let node_ref = |g: i64| NodeRef {
+        component: names[owner[&g]].clone(),
+        node: g.to_string(),
+    };
+    let connections = links
+        .iter()
+        .map(|&(eid, gn, gm)| Connection {
+            name: format!("rbe2_{eid}_{gm}"),
+            kind: ConnectionKind::Rigid,
+            master: node_ref(gn),
+            slave: node_ref(gm),
+        })
+        .collect();
+    let cards = read_aero(deck, &model)?;
+    if cards.panels.is_empty() {
+        if let Some(s) = cards.surfaces.first() {
+            warnings.push(super::aero::warning(
+                s,
+                "no CAERO1 panels: control surfaces not imported",
+            ));
+        }
+    } else {
+        let carriers: Vec<Carrier> = planned
+            .iter()
+            .enumerate()
+            .map(|(ci, p)| Carrier {
+                name: &p.name,
+                kind: p.kind,
+                beams: beams
+                    .iter()
+                    .filter(|b| b.component == ci)
+                    .map(|b| b.ends)
+                    .collect(),
+                mapped: p.caero.clone(),
+                airfoil: p.airfoil.clone(),
+            })
+            .collect();
+        let empty = BTreeMap::new();
+        let controls = options.components.as_ref().map_or(&empty, |m| &m.controls);
+        let surfaces = lifting_surfaces(&cards, &model, &carriers, controls, &mut warnings)?;
+        for (c, list) in components.iter_mut().zip(surfaces) {
+            c.lifting_surfaces = list;
+        }
+    }
+    let found = stations(deck, &model, &names, &beams, &mut warnings)?;
+    unused_sets(deck, &found, &mut warnings);
+    let boundary = if clamps.is_empty() {
+        Boundary::Free
+    } else {
+        Boundary::Clamped {
+            nodes: clamps.iter().map(|g| node_ref(*g)).collect(),
+        }
+    };
+    let map = options.components.as_ref();
+    Ok(Imported {
+        model: StickModel {
+            schema: STICK_MODEL_SCHEMA.into(),
+            name: options
+                .name
+                .clone()
+                .or_else(|| map.and_then(|m| m.name.clone()))
+                .unwrap_or_else(|| "Nastran import".into()),
+            description: map.and_then(|m| m.description.clone()),
+            units: UnitSystem::Si,
+            components,
+            connections,
+            boundary,
+            monitoring_stations: found.stations,
+        },
+        warnings,
+    })
+}
+
+/// Refuses cards the conversion cannot convert; one warning per card name knowingly unused.
+fn card_policy(deck: &BulkDeck) -> Result<Vec<Warning>, NastranError> {
+    let mut first: BTreeMap<&str, (&super::Card, usize)> = BTreeMap::new();
+    for c in &deck.cards {
+        first.entry(c.name.as_str()).or_insert((c, 0)).1 += 1;
+    }
+    let mut warnings = Vec::new();
+    for (name, (card, n)) in first {
+        if CONVERTED.contains(&name) {
+            continue;
+        }
+        match NOT_IMPORTED.iter().find(|(n, _)| *n == name) {
+            Some((_, why)) => warnings.push(Warning {
+                at: card.origin.clone(),
+                card: name.to_string(),
+                message: format!("{n} card(s) not imported: {why}"),
+            }),
+            None => {
+                return Err(card.card_error(format!(
+                    "{name} is not converted to the stick model ({n} card(s)); skip it \
+                     knowingly with --ignore {name}"
+                )));
+            }
+        }
+    }
+    Ok(warnings)
+}
+
+fn unused_grids(model: &StructuralModel, nodes: &BTreeSet<i64>, warnings: &mut Vec<Warning>) {
+    let g0: BTreeSet<i64> = model
+        .cbar
+        .values()
+        .filter_map(|b| match b.orientation {
+            super::BarOrientation::Grid(g) => Some(g),
+            super::BarOrientation::Vector(_) => None,
+        })
+        .collect();
+    let unused: Vec<&super::Grid> = model
+        .grids
+        .values()
+        .filter(|g| !nodes.contains(&g.id) && !g0.contains(&g.id))
+        .collect();
+    if let Some(g) = unused.first() {
+        warnings.push(Warning {
+            at: g.origin.clone(),
+            card: format!("GRID {}", g.id),
+            message: format!(
+                "{} grid(s) used by no CBAR, CONM2, RBE2 or SPC are not imported",
+                unused.len()
+            ),
+        });
+    }
+}
+
+fn unused_sets(deck: &BulkDeck, found: &super::monitoring::Stations, warnings: &mut Vec<Warning>) {
+    let set1: Vec<&super::Card> = deck
+        .cards_named("SET1")
+        .filter(|c| !c.int(1).is_ok_and(|s| found.set1_used.contains(&s)))
+        .collect();
+    if let Some(c) = set1.first() {
+        warnings.push(Warning {
+            at: c.origin.clone(),
+            card: "SET1".into(),
+            message: format!(
+                "{} SET1 card(s) used by no AECOMP of a MONPNT1 are not imported (spline sets: {SPLINES})",
+                set1.len()
+            ),
+        });
+    }
+    let aecomp: Vec<&super::Card> = deck
+        .cards_named("AECOMP")
+        .filter(|c| !c.string(1).is_ok_and(|s| found.aecomp_used.contains(s)))
+        .collect();
+    if let Some(c) = aecomp.first() {
+        warnings.push(Warning {
+            at: c.origin.clone(),
+            card: "AECOMP".into(),
+            message: format!(
+                "{} AECOMP card(s) used by no MONPNT1 are not imported",
+                aecomp.len()
+            ),
+        });
+    }
+}
