@@ -263,8 +263,15 @@ fn example_is_the_table_1_study_in_si() {
     assert_eq!(s.parameters.len(), table.len());
     for (p, (kind, base, lo, hi, step, scheme)) in s.parameters.iter().zip(table) {
         assert_eq!(
-            (p.parameter, p.baseline, p.lower, p.upper, p.step, p.scheme),
-            (kind, base, lo, hi, step, scheme)
+            (
+                p.parameter.preset(),
+                p.baseline,
+                p.lower,
+                p.upper,
+                p.step,
+                p.scheme
+            ),
+            (Some(kind), base, lo, hi, step, scheme)
         );
         assert_eq!(p.baseline, kind.baseline());
     }
@@ -529,7 +536,7 @@ fn results_from_peaks_give_sensitivities_verdicts_and_ranking() {
             "{:?}",
             q.parameter
         );
-        let expected = if q.parameter == Parameter::TailPosition {
+        let expected = if q.parameter == Parameter::TailPosition.name() {
             assert_eq!(q.negative.check.adequate_k, [-3, 3]);
             assert_eq!(q.positive.check.adequate_k, [-5, 5]);
             assert_eq!(q.adequate_range, [q.values[2], q.values[8]]);
@@ -562,19 +569,17 @@ fn results_from_peaks_give_sensitivities_verdicts_and_ranking() {
         "Richardson removes the O(h) term"
     );
     // Ranking by max error (paper Fig. 26).
-    let order: Vec<Parameter> = r.ranking.iter().map(|e| e.parameter).collect();
+    let order: Vec<&str> = r.ranking.iter().map(|e| e.parameter.as_str()).collect();
     use Parameter::*;
-    assert_eq!(
-        order,
-        vec![
-            WingStiffness,
-            TailPosition,
-            EngineMass,
-            WingPosition,
-            EnginePositionX,
-            EnginePositionY
-        ]
-    );
+    let expected = [
+        WingStiffness,
+        TailPosition,
+        EngineMass,
+        WingPosition,
+        EnginePositionX,
+        EnginePositionY,
+    ];
+    assert_eq!(order, expected.map(Parameter::name));
     assert_eq!(
         r.ranking.iter().map(|e| e.rank).collect::<Vec<_>>(),
         (1..=6).collect::<Vec<_>>()

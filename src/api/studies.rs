@@ -248,6 +248,7 @@ pub fn sensitivities_of(doc: &Value) -> Value {
             };
             json!({
                 "parameter": p["parameter"],
+                "unit": p["unit"],
                 "label": p["label"],
                 "scheme": p["scheme"],
                 "positive": side("positive"),

@@ -30,12 +30,7 @@ pub struct StudyArgs {
 }
 
 fn name(p: &ParameterResult) -> String {
-    p.label.clone().unwrap_or_else(|| {
-        serde_json::to_value(p.parameter)
-            .ok()
-            .and_then(|v| v.as_str().map(str::to_owned))
-            .unwrap_or_default()
-    })
+    p.label.clone().unwrap_or_else(|| p.parameter.clone())
 }
 
 pub fn run(args: &StudyArgs) -> Result<ExitCode, CliError> {
@@ -134,15 +129,16 @@ fn write(path: &Path, text: &str) -> Result<(), CliError> {
 
 fn csv(r: &StudyResults) -> String {
     let mut out = String::from(
-        "parameter,value,linear_max,nonlinear_max,delta_max,predicted_delta_max,error_max,linear_min,nonlinear_min,delta_min,predicted_delta_min,error_min\n",
+        "parameter,unit,value,linear_max,nonlinear_max,delta_max,predicted_delta_max,error_max,linear_min,nonlinear_min,delta_min,predicted_delta_min,error_min\n",
     );
     for p in &r.parameters {
         let (a, b) = (&p.positive, &p.negative);
         for (k, v) in p.values.iter().enumerate() {
             let _ = writeln!(
                 out,
-                "{},{v},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e}",
+                "{},{},{v},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e}",
                 name(p),
+                p.unit,
                 a.linear[k],
                 a.nonlinear[k],
                 a.increment[k],
@@ -168,7 +164,7 @@ fn figures(dir: &Path, r: &StudyResults, model: &str) -> Result<(), CliError> {
         let n = name(p);
         let peaks = LineChart {
             title: format!("{model}: peak wing root bending moment vs {n}"),
-            x_label: n.clone(),
+            x_label: format!("{n} [{}]", p.unit),
             y_label: "[N·m]".into(),
             series: vec![
                 Series {
@@ -198,7 +194,7 @@ fn figures(dir: &Path, r: &StudyResults, model: &str) -> Result<(), CliError> {
         for (side, s) in [("positive", &p.positive), ("negative", &p.negative)] {
             write(
                 &dir.join(format!("increment-{side}-{n}.svg")),
-                &increment_chart(model, &n, side, &p.values, s, r.allowable_error).svg(),
+                &increment_chart(model, &n, &p.unit, side, &p.values, s, r.allowable_error).svg(),
             )?;
         }
     }
@@ -229,6 +225,7 @@ fn figures(dir: &Path, r: &StudyResults, model: &str) -> Result<(), CliError> {
 fn increment_chart(
     model: &str,
     n: &str,
+    unit: &str,
     side: &str,
     x: &[f64],
     s: &SeriesResult,
@@ -237,7 +234,7 @@ fn increment_chart(
     let tolerance = allowable * s.normaliser.abs();
     LineChart {
         title: format!("{model}: nonlinear increment Δ ({side} peak) vs {n}"),
-        x_label: n.into(),
+        x_label: format!("{n} [{unit}]"),
         y_label: "Δ = M_NL − M_L [N·m]".into(),
         series: vec![
             Series {

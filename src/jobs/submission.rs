@@ -269,13 +269,7 @@ pub fn study_runs(
     let names: BTreeMap<String, ()> = study
         .parameters
         .iter()
-        .map(|p| {
-            let name = serde_json::to_value(p.parameter)
-                .ok()
-                .and_then(|v| v.as_str().map(str::to_string))
-                .unwrap_or_default();
-            (name, ())
-        })
+        .map(|p| (p.parameter.name().to_string(), ()))
         .collect();
     Ok(PlannedStudy {
         documents,

@@ -32,6 +32,8 @@ pub enum DeltaOutcome {
     MassScaled { mass_change: f64 },
     /// Number of element sections changed.
     SectionScaled { elements: usize },
+    /// The lumped mass moved [kg].
+    MassMoved { mass: f64 },
 }
 
 /// Applies `deltas` to `model` in order. The model is converted to SI first (offsets are in
@@ -159,54 +161,163 @@ fn apply_one(
                 mass_change: change,
             })
         }
+        DesignDelta::MoveMass {
+            component,
+            mass,
+            offset,
+        } => {
+            check_offset(delta, offset)?;
+            let ci = resolve(m, delta, std::slice::from_ref(component))?[0];
+            let lm = m.components[ci]
+                .masses
+                .iter_mut()
+                .find(|lm| &lm.id == mass)
+                .ok_or_else(|| DeltaError::UnknownMass {
+                    delta,
+                    component: component.clone(),
+                    mass: mass.clone(),
+                })?;
+            for (x, o) in lm.offset.iter_mut().zip(offset) {
+                if *o != 0.0 {
+                    *x += o;
+                }
+            }
+            Ok(DeltaOutcome::MassMoved { mass: lm.mass })
+        }
         DesignDelta::ScaleSection {
             components,
             property,
             factor,
-        } => {
-            if !(factor.is_finite() && *factor >= 0.0) {
+        } => scale_section(m, delta, components, *property, *factor, None, warnings),
+        DesignDelta::ScaleSectionSpan {
+            components,
+            property,
+            factor,
+            span_range,
+        } => scale_section(
+            m,
+            delta,
+            components,
+            *property,
+            *factor,
+            Some(*span_range),
+            warnings,
+        ),
+    }
+}
+
+/// Multiplies `property` of the selected components' elements (within `span` of η if given).
+fn scale_section(
+    m: &mut StickModel,
+    delta: usize,
+    components: &[String],
+    property: SectionProperty,
+    factor: f64,
+    span: Option<[f64; 2]>,
+    warnings: &mut Vec<String>,
+) -> Result<DeltaOutcome, DeltaError> {
+    if !(factor.is_finite() && factor >= 0.0) {
+        return Err(DeltaError::InvalidValue {
+            delta,
+            field: "factor",
+            value: factor,
+            expected: "a finite non-negative section-property factor",
+        });
+    }
+    if let Some([from, to]) = span {
+        for (value, ok) in [
+            (from, from.is_finite() && from >= 0.0),
+            (to, to.is_finite() && to <= 1.0 && to > from),
+        ] {
+            if !ok {
                 return Err(DeltaError::InvalidValue {
                     delta,
-                    field: "factor",
-                    value: *factor,
-                    expected: "a finite non-negative section-property factor",
+                    field: "span_range",
+                    value,
+                    expected: "[from, to] with 0 ≤ from < to ≤ 1",
                 });
             }
-            let selected = resolve(m, delta, components)?;
-            let (mut changed, mut absent) = (0, 0);
-            for &ci in &selected {
-                for e in &mut m.components[ci].elements {
-                    match property_mut(&mut e.section, *property) {
-                        Some(v) => {
-                            *v *= factor;
-                            changed += 1;
-                        }
-                        None => absent += 1,
-                    }
-                }
-            }
-            if changed + absent == 0 {
-                return Err(DeltaError::EmptySelection {
-                    delta,
-                    what: "the selected components have no beam elements".into(),
-                });
-            }
-            if changed == 0 {
-                return Err(DeltaError::PropertyAbsent {
-                    delta,
-                    property: property.name(),
-                });
-            }
-            if absent > 0 {
-                warnings.push(format!(
-                    "delta {delta}: {absent} selected element(s) have no {} and were left as they \
-                     are",
-                    property.name()
-                ));
-            }
-            Ok(DeltaOutcome::SectionScaled { elements: changed })
         }
     }
+    let selected = resolve(m, delta, components)?;
+    let (mut changed, mut absent, mut outside) = (0, 0, 0);
+    for &ci in &selected {
+        let inside = match span {
+            Some(range) => span_selection(&m.components[ci], range),
+            None => vec![true; m.components[ci].elements.len()],
+        };
+        for (e, inside) in m.components[ci].elements.iter_mut().zip(inside) {
+            if !inside {
+                outside += 1;
+                continue;
+            }
+            match property_mut(&mut e.section, property) {
+                Some(v) => {
+                    *v *= factor;
+                    changed += 1;
+                }
+                None => absent += 1,
+            }
+        }
+    }
+    if changed + absent == 0 {
+        return Err(DeltaError::EmptySelection {
+            delta,
+            what: if outside > 0 {
+                "no element of the selected components has its midpoint within span_range".into()
+            } else {
+                "the selected components have no beam elements".into()
+            },
+        });
+    }
+    if changed == 0 {
+        return Err(DeltaError::PropertyAbsent {
+            delta,
+            property: property.name(),
+        });
+    }
+    if absent > 0 {
+        warnings.push(format!(
+            "delta {delta}: {absent} selected element(s) have no {} and were left as they are",
+            property.name()
+        ));
+    }
+    Ok(DeltaOutcome::SectionScaled { elements: changed })
+}
+
+/// Whether each element's midpoint lies at from ≤ η ≤ to, η the distance from the component's
+/// first node along the line to its farthest node over that line's length.
+fn span_selection(c: &Component, [from, to]: [f64; 2]) -> Vec<bool> {
+    let Some(root) = c.nodes.first().map(|n| n.position) else {
+        return vec![false; c.elements.len()];
+    };
+    let rel = |p: [f64; 3]| [p[0] - root[0], p[1] - root[1], p[2] - root[2]];
+    let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    let axis = c
+        .nodes
+        .iter()
+        .map(|n| rel(n.position))
+        .max_by(|a, b| dot(*a, *a).total_cmp(&dot(*b, *b)))
+        .unwrap_or([0.0; 3]);
+    let length2 = dot(axis, axis);
+    let at = |id: &str| c.nodes.iter().find(|n| n.id == id).map(|n| rel(n.position));
+    c.elements
+        .iter()
+        .map(
+            |e| match (at(&e.nodes[0]), at(&e.nodes[1]), length2 > 0.0) {
+                (Some(a), Some(b), true) => {
+                    let mid = [
+                        0.5 * (a[0] + b[0]),
+                        0.5 * (a[1] + b[1]),
+                        0.5 * (a[2] + b[2]),
+                    ];
+                    let eta = dot(mid, axis) / length2;
+                    (from..=to).contains(&eta)
+                }
+                _ => false,
+            },
+        )
+        .collect()
 }
 
 /// Component indices of `names`, each known and named once, at least one.

@@ -1,5 +1,6 @@
-//! A sensitivity study as data (`flexloads/study/1`, DESIGN §8): the model, the Table-1
-//! parameters with baseline, bounds, step and finite-difference scheme, the flight condition,
+//! A sensitivity study as data (`flexloads/study/1`, DESIGN §8): the model, the parameters
+//! (Table 1 presets or generic, [`super::range`]) with baseline, bounds, step and
+//! finite-difference scheme, the flight condition,
 //! the gusts (explicit, and optionally a CS-25.341(a) gradient sweep), the allowable error of
 //! the local-sensitivity prediction (paper §V: 0.8 %) and the solver options.
 
@@ -7,8 +8,8 @@ use crate::model::json_path;
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
-use super::delta::Parameter;
 use super::error::DeltaError;
+use super::range::ParameterRange;
 use super::sensitivity::{Grid, Scheme};
 use crate::aero::{Alleviation, Cs25Gust};
 use crate::analysis::{AnalysisOptions, FlightSpec, GustAxis, GustSense, GustSpec, ModelSource};
@@ -49,28 +50,6 @@ pub struct StudyDefinition {
 
 fn default_allowable() -> f64 {
     DEFAULT_ALLOWABLE_ERROR
-}
-
-/// One design parameter and its range. Values are x_k = baseline + k·step for integers k with
-/// lower ≤ x_k ≤ upper; (upper − baseline)/step and (baseline − lower)/step must be whole
-/// numbers within [`STEP_TOLERANCE`], so the grid hits both bounds (up to the last bits of
-/// baseline + k·step, which is used as computed: nothing is clipped or snapped). A study varies
-/// one of the Table-1 [`Parameter`]s; a generic list of deltas is not (yet) an axis.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
-pub struct ParameterRange {
-    pub parameter: Parameter,
-    /// Free text naming the entry in results (e.g. two ranges of the same parameter).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub label: Option<String>,
-    /// x₀, the value on the baseline design (the parameter's own baseline shares the analysis
-    /// of the unchanged model with every other parameter).
-    pub baseline: f64,
-    pub lower: f64,
-    pub upper: f64,
-    /// Grid spacing h > 0, also the finite-difference step.
-    pub step: f64,
-    pub scheme: Scheme,
 }
 
 /// CS-25.341(a) gust sweep: `gradients` values of H spaced linearly over 30–350 ft
@@ -163,7 +142,7 @@ impl StudyError {
     }
 }
 
-fn invalid(path: impl Into<String>, found: impl ToString, expected: &str) -> StudyError {
+pub(super) fn invalid(path: impl Into<String>, found: impl ToString, expected: &str) -> StudyError {
     StudyError::InvalidValue {
         path: path.into(),
         found: found.to_string(),
@@ -171,7 +150,7 @@ fn invalid(path: impl Into<String>, found: impl ToString, expected: &str) -> Stu
     }
 }
 
-fn require(ok: bool, path: &str, found: f64, expected: &str) -> Result<(), StudyError> {
+pub(super) fn require(ok: bool, path: &str, found: f64, expected: &str) -> Result<(), StudyError> {
     if ok {
         Ok(())
     } else {
@@ -293,89 +272,6 @@ impl StudyDefinition {
 
 fn check_gust(g: &GustSpec, airspeed: f64) -> Result<(), crate::aero::GustError> {
     g.encounter(airspeed).map(|_| ())
-}
-
-impl ParameterRange {
-    /// The grid of this range; `path` is the entry's JSON path (`$.parameters[2]`).
-    pub fn grid(&self, path: &str) -> Result<Grid, StudyError> {
-        for (name, v) in [
-            ("baseline", self.baseline),
-            ("lower", self.lower),
-            ("upper", self.upper),
-            ("step", self.step),
-        ] {
-            require(
-                v.is_finite(),
-                &format!("{path}.{name}"),
-                v,
-                "a finite number",
-            )?;
-        }
-        require(
-            self.step > 0.0,
-            &format!("{path}.step"),
-            self.step,
-            "a positive step",
-        )?;
-        require(
-            self.lower <= self.baseline,
-            &format!("{path}.lower"),
-            self.lower,
-            "lower ≤ baseline",
-        )?;
-        require(
-            self.upper >= self.baseline,
-            &format!("{path}.upper"),
-            self.upper,
-            "upper ≥ baseline",
-        )?;
-        let steps = |bound: &'static str, distance: f64| {
-            let q = distance / self.step;
-            let n = q.round();
-            if (q - n).abs() > STEP_TOLERANCE {
-                Err(StudyError::NotMultipleOfStep {
-                    path: format!("{path}.step"),
-                    bound,
-                    quotient: q,
-                })
-            } else if n > MAX_POINTS_PER_PARAMETER as f64 {
-                Err(invalid(
-                    format!("{path}.step"),
-                    self.step,
-                    &format!("at most {MAX_POINTS_PER_PARAMETER} grid points"),
-                ))
-            } else {
-                Ok(n as i64)
-            }
-        };
-        let grid = Grid {
-            baseline: self.baseline,
-            step: self.step,
-            k_min: -steps("lower", self.baseline - self.lower)?,
-            k_max: steps("upper", self.upper - self.baseline)?,
-        };
-        if grid.len() > MAX_POINTS_PER_PARAMETER {
-            return Err(invalid(
-                format!("{path}.step"),
-                self.step,
-                &format!("at most {MAX_POINTS_PER_PARAMETER} grid points"),
-            ));
-        }
-        let (need_lo, need_hi) = self.scheme.reach(1);
-        for (need, have, side) in [
-            (need_lo, grid.k_min, "minus"),
-            (need_hi, grid.k_max, "plus"),
-        ] {
-            if need != 0 && need.abs() > have.abs() {
-                return Err(StudyError::SchemeOutOfRange {
-                    path: format!("{path}.scheme"),
-                    scheme: self.scheme,
-                    side,
-                });
-            }
-        }
-        Ok(grid)
-    }
 }
 
 /// Checks a flight condition (`$.flight`) and solver options (`$.options`) as every analysis

@@ -1,27 +1,34 @@
-//! Sensitivity studies (DESIGN §8). Today: design deltas as data and their application to a
-//! stick model — wing box stiffness (paper Eq. 2–6), component translation, mass and section
-//! scaling — composed in order and validated after each one. No I/O.
+//! Sensitivity studies (DESIGN §8): design deltas as data and their application to a stick
+//! model — wing box stiffness (paper Eq. 2–6), component translation, mass scaling and moving,
+//! section scaling — study parameters (Table 1 presets or generic linear maps of the value),
+//! the expansion into design points and analyses, and the finite-difference results. No I/O.
 
 mod apply;
 mod definition;
 mod delta;
 mod error;
+mod linear;
+mod parameter;
 mod plan;
+mod range;
 mod results;
 mod sensitivity;
 mod wing_box;
 
 pub use apply::{AppliedModel, DeltaOutcome, apply};
 pub use definition::{
-    Cs25Sweep, DEFAULT_ALLOWABLE_ERROR, ExpandedGust, MAX_POINTS_PER_PARAMETER, ParameterRange,
-    STEP_TOLERANCE, STUDY_SCHEMA, StudyDefinition, StudyError, check_flight_and_options,
+    Cs25Sweep, DEFAULT_ALLOWABLE_ERROR, ExpandedGust, MAX_POINTS_PER_PARAMETER, STEP_TOLERANCE,
+    STUDY_SCHEMA, StudyDefinition, StudyError, check_flight_and_options,
 };
-pub use delta::{DesignDelta, Parameter, SectionProperty, names};
+pub use delta::{DeltaTemplate, DesignDelta, SectionProperty};
 pub use error::DeltaError;
+pub use linear::Linear;
+pub use parameter::{GenericParameter, Parameter, ParameterAxis, UnknownName, check_names, names};
 pub use plan::{
     CODE_VERSION, DesignPoint, KINEMATICS, Member, ParameterPlan, PlannedAnalysis, StudyPlan,
     fnv1a_64, plan,
 };
+pub use range::{MAX_NAME_LENGTH, ParameterRange};
 pub use results::{
     DesignPointResult, GoverningPeak, GustPeaks, ParameterResult, PeakChange, PeakPair, PeaksError,
     RankEntry, SeriesResult, Side, StudyResults, evaluate,

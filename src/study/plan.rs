@@ -15,7 +15,8 @@ use serde::Serialize;
 
 use super::apply::apply;
 use super::definition::{ExpandedGust, StudyDefinition, StudyError};
-use super::delta::{DesignDelta, Parameter};
+use super::delta::DesignDelta;
+use super::parameter::{ParameterAxis, check_names};
 use super::sensitivity::{Grid, Scheme};
 use crate::analysis::{
     ANALYSIS_SCHEMA, AnalysisOptions, AnalysisRequest, FlightSpec, KinematicsChoice, ModelSource,
@@ -109,7 +110,10 @@ pub struct PlannedAnalysis {
 /// One parameter entry expanded.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ParameterPlan {
-    pub parameter: Parameter,
+    /// The preset's or generic parameter's name.
+    pub parameter: String,
+    /// Unit of its value.
+    pub unit: String,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub label: Option<String>,
     /// JSON path of the entry (`$.parameters[0]`).
@@ -118,6 +122,9 @@ pub struct ParameterPlan {
     pub grid: Grid,
     /// Design point of every grid point, k ascending.
     pub design_points: Vec<usize>,
+    /// Findings about the entry (deltas that change the model at the baseline value).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<String>,
 }
 
 /// A study expanded into unique design points and analyses.
@@ -233,17 +240,35 @@ pub fn plan(study: &StudyDefinition, model: &StickModel) -> Result<StudyPlan, St
     let mut prefixes: Vec<Fnv> = Vec::new();
     let mut by_model: BTreeMap<u64, usize> = BTreeMap::new();
     let mut parameters = Vec::with_capacity(grids.len());
+    let unchanged = apply(model, &[]).ok().map(|a| a.model);
     for (i, (range, grid)) in study.parameters.iter().zip(grids).enumerate() {
         let path = format!("$.parameters[{i}]");
+        check_names(&range.parameter, model).map_err(|u| StudyError::InvalidValue {
+            path: format!("{path}{}", u.path),
+            found: u.found,
+            expected: u.expected,
+        })?;
+        let axis = range.parameter.generic();
         let mut points = Vec::with_capacity(grid.len());
+        let mut warnings = Vec::new();
         for k in grid.ks() {
             let value = grid.value(k);
-            let deltas = range.parameter.deltas(value);
+            let deltas = axis.deltas(value);
             let applied = apply(model, &deltas).map_err(|source| StudyError::Delta {
-                path: path.clone(),
+                path: delta_path(&range.parameter, &path, &source),
                 value,
                 source,
             })?;
+            if k == 0
+                && unchanged
+                    .as_ref()
+                    .is_some_and(|u| !same_design(u, &applied.model))
+            {
+                warnings.push(format!(
+                    "{path}: the deltas change the model at the baseline value {value}, so ζ is \
+                     about another design than the unchanged model"
+                ));
+            }
             let member = Member {
                 parameter: i,
                 k,
@@ -280,12 +305,14 @@ pub fn plan(study: &StudyDefinition, model: &StickModel) -> Result<StudyPlan, St
             points.push(dp);
         }
         parameters.push(ParameterPlan {
-            parameter: range.parameter,
+            parameter: range.parameter.name().into(),
+            unit: range.parameter.unit().into(),
             label: range.label.clone(),
             path,
             scheme: range.scheme,
             grid,
             design_points: points,
+            warnings,
         });
     }
     let mut analyses: Vec<PlannedAnalysis> = Vec::new();
@@ -351,4 +378,29 @@ pub fn plan(study: &StudyDefinition, model: &StickModel) -> Result<StudyPlan, St
         requested_analyses,
         models,
     })
+}
+
+/// Where a delta error points: a generic parameter's delta (`$.parameters[2].deltas[0]`), or the
+/// entry of a preset, whose deltas are not in the document.
+fn delta_path(axis: &ParameterAxis, entry: &str, e: &super::error::DeltaError) -> String {
+    match axis {
+        ParameterAxis::Generic(_) => e
+            .path(&format!("{entry}.deltas"))
+            .unwrap_or_else(|| entry.to_string()),
+        ParameterAxis::Preset(_) => entry.to_string(),
+    }
+}
+
+/// Whether `changed` is `unchanged` up to the thin-walled boxes a stiffness delta fits and
+/// records where the model has none (they change no number the analyses use).
+fn same_design(unchanged: &StickModel, changed: &StickModel) -> bool {
+    let mut c = changed.clone();
+    for (cc, uc) in c.components.iter_mut().zip(&unchanged.components) {
+        for (ce, ue) in cc.elements.iter_mut().zip(&uc.elements) {
+            if ue.section.thin_walled_box.is_none() {
+                ce.section.thin_walled_box = None;
+            }
+        }
+    }
+    c == *unchanged
 }

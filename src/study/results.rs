@@ -8,7 +8,6 @@ use std::collections::BTreeMap;
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
-use super::delta::Parameter;
 use super::plan::StudyPlan;
 use super::sensitivity::{
     Derivative, Grid, PredictionCheck, Scheme, Verdict, check_prediction, derivative, peak_change,
@@ -110,7 +109,10 @@ pub struct SeriesResult {
 /// Sensitivity results of one parameter entry.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ParameterResult {
-    pub parameter: Parameter,
+    /// The preset's or generic parameter's name.
+    pub parameter: String,
+    /// Unit of its value.
+    pub unit: String,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub label: Option<String>,
     pub path: String,
@@ -139,7 +141,8 @@ pub struct RankEntry {
     pub rank: usize,
     /// Index of the parameter entry.
     pub index: usize,
-    pub parameter: Parameter,
+    pub parameter: String,
+    pub unit: String,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub label: Option<String>,
     pub max_error: f64,
@@ -245,7 +248,8 @@ pub fn evaluate(
         let lo = positive.check.adequate_k[0].max(negative.check.adequate_k[0]);
         let hi = positive.check.adequate_k[1].min(negative.check.adequate_k[1]);
         parameters.push(ParameterResult {
-            parameter: p.parameter,
+            parameter: p.parameter.clone(),
+            unit: p.unit.clone(),
             label: p.label.clone(),
             path: p.path.clone(),
             scheme: p.scheme,
@@ -277,7 +281,8 @@ pub fn evaluate(
             RankEntry {
                 rank: r + 1,
                 index: i,
-                parameter: p.parameter,
+                parameter: p.parameter.clone(),
+                unit: p.unit.clone(),
                 label: p.label.clone(),
                 max_error: p.max_error,
                 peak_change: p.peak_change,
