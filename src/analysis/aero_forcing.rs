@@ -340,13 +340,17 @@ impl Forcing for AeroForcing<'_> {
         let tangent = if c.tangent && c.step > 0.0 {
             // A function of (h, β′, γ′) alone: the jig operator.
             let key = [c.step, c.beta_p, c.gamma_p].map(f64::to_bits);
-            match &self.tangent_cache {
+            let jig = match &self.tangent_cache {
                 Some((k, t)) if *k == key => t.clone(),
                 _ => {
                     let t = self.system.aero_tangent(c, &self.kappa(c.step));
                     self.tangent_cache = Some((key, t.clone()));
                     t
                 }
+            };
+            match self.kinematics {
+                Kinematics::Linear => jig,
+                Kinematics::Nonlinear => corotated(jig, state),
             }
         } else {
             Vec::new()
@@ -390,4 +394,23 @@ impl Forcing for AeroForcing<'_> {
             Err(e) => self.failure = Some(e),
         }
     }
+}
+
+/// The jig operator's node blocks turned with the nodes, K′_ab = T_a·K_ab·T_bᵀ with
+/// T = diag(R, R): the strips of a very flexible wing bent by tens of degrees keep the jig
+/// operator's sensitivities about their own (rolled) axes, and their lift turns with them.
+/// An approximation of the deformed-state tangent (exact for a rigid rotation of a strip about
+/// the free stream), so Newton converges where the jig blocks lead it astray.
+fn corotated(blocks: NodeBlocks, state: &DynamicState) -> NodeBlocks {
+    let turn = |node: usize| {
+        let r = state.configuration.nodes[node].r;
+        let mut t = Matrix6::zeros();
+        t.fixed_view_mut::<3, 3>(0, 0).copy_from(&r);
+        t.fixed_view_mut::<3, 3>(3, 3).copy_from(&r);
+        t
+    };
+    blocks
+        .into_iter()
+        .map(|(a, b, k)| (a, b, turn(a) * k * turn(b).transpose()))
+        .collect()
 }
