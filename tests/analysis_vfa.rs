@@ -250,3 +250,45 @@ fn soft_wing_linear_trim_settles_its_attitude() {
         assert!(((r.lift - r.weight) / r.weight).abs() < 1e-6, "{r:?}");
     }
 }
+
+/// A load the soft wing cannot take in attached flow ends with a stated reason, in terms of
+/// the load factor the continuation reached or the incidence it needs — never a bare solver
+/// failure.
+#[test]
+fn an_impossible_trim_says_why() {
+    use flexloads::analysis::{
+        AeroelasticModel, FlightPoint, STANDARD_GRAVITY, TrimError, TrimOptions, trim,
+    };
+    use flexloads::study::{DesignDelta, apply};
+    let soft = apply(
+        &vfa(4),
+        &[DesignDelta::WingStiffness {
+            components: vec![],
+            normalised_i11: 0.25,
+        }],
+    )
+    .expect("stiffness delta")
+    .model
+    .validate()
+    .expect("valid");
+    let flight = FlightPoint {
+        density: 1.225,
+        airspeed: 10.0,
+        load_factor: 3.0,
+        gravity: STANDARD_GRAVITY,
+    };
+    let system = AeroelasticModel::new(&soft, flight, 0.02, true).expect("aeroelastic VFA");
+    match trim(&system, Kinematics::Nonlinear, &TrimOptions::default()) {
+        Ok(t) => panic!("a 3-g trim of the soft VFA at 10 m/s: {:?}", t.report),
+        Err(e) => {
+            println!("{e}");
+            assert!(
+                matches!(
+                    e,
+                    TrimError::NoEquilibrium { .. } | TrimError::BeyondAttachedFlow { .. }
+                ),
+                "{e:?}"
+            );
+        }
+    }
+}

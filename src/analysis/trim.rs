@@ -78,6 +78,10 @@ pub struct TrimReport {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub tail_downwash_deg: Option<f64>,
     pub iterations: usize,
+    /// Load-factor stages K of a nonlinear trim that Newton did not reach in one go (n·k/K for
+    /// k = 1 … K, each from the last equilibrium); absent when it did.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub continuation_stages: Option<usize>,
     pub assumption: &'static str,
 }
 
@@ -90,6 +94,18 @@ pub enum TrimError {
     NotConverged { iterations: usize, residual: f64 },
     #[error("trim Newton system is singular: {0}")]
     Singular(&'static str),
+    #[error(
+        "no trimmed equilibrium beyond n = {reached:.3} of the {requested} g asked for \
+         (continuation in the load factor, {stages} stages, each from the last equilibrium): \
+         past it the equilibrium is lost (a wing too flexible for the load folds up) or not \
+         found; the last stage ended with: {last}"
+    )]
+    NoEquilibrium {
+        reached: f64,
+        requested: f64,
+        stages: usize,
+        last: Box<TrimError>,
+    },
     #[error("strip aerodynamics: {0}")]
     Aero(String),
     #[error(
@@ -258,6 +274,8 @@ fn continued_trim(
 ) -> Result<TrimState, TrimError> {
     let n = system.flight.load_factor;
     let mut failure = None;
+    // The largest load factor any stage reached, for the failure's statement.
+    let mut reached_factor = 0.0_f64;
     'stages: for stages in CONTINUATION_STAGES {
         let mut reached: Option<TrimState> = None;
         let mut iterations = 0;
@@ -275,6 +293,7 @@ fn continued_trim(
             ) {
                 Ok(t) => {
                     iterations += t.report.iterations;
+                    reached_factor = reached_factor.max(factor);
                     reached = Some(t);
                 }
                 Err(e @ TrimError::BeyondAttachedFlow { .. }) => return Err(e),
@@ -286,10 +305,17 @@ fn continued_trim(
         }
         if let Some(mut t) = reached {
             t.report.iterations = iterations;
+            t.report.continuation_stages = Some(stages);
             return Ok(t);
         }
     }
-    Err(failure.unwrap_or(TrimError::Singular("no continuation stage")))
+    let last = failure.unwrap_or(TrimError::Singular("no continuation stage"));
+    Err(TrimError::NoEquilibrium {
+        reached: reached_factor,
+        requested: n,
+        stages: CONTINUATION_STAGES[CONTINUATION_STAGES.len() - 1],
+        last: Box::new(last),
+    })
 }
 
 /// The start of a nonlinear trim: the jig turned rigidly (exactly, about the support node) to
@@ -627,6 +653,7 @@ fn finish(
             residual_reactions: reactions,
             tail_downwash_deg: downwash,
             iterations,
+            continuation_stages: None,
             assumption: "thrust equals drag (surge held); no drag is modelled on the strips",
         },
         state,
