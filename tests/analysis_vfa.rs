@@ -6,12 +6,14 @@
 use std::path::Path;
 
 use flexloads::analysis::{
-    AnalysisRequest, FlutterOptions, FreeFlutterOptions, KinematicsChoice, RunResult,
-    free_flutter_sweep, run_analysis,
+    AeroelasticModel, AnalysisRequest, FlightPoint, FlutterOptions, FreeFlutterOptions,
+    KinematicsChoice, RunResult, STANDARD_GRAVITY, TrimError, TrimOptions, free_flutter_sweep,
+    run_analysis, trim,
 };
 use flexloads::model::{StickModel, ValidatedModel};
 use flexloads::reference::vfa;
 use flexloads::structure::Kinematics;
+use flexloads::study::{DesignDelta, apply};
 
 fn example(name: &str) -> String {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -22,6 +24,33 @@ fn example(name: &str) -> String {
 
 fn model() -> ValidatedModel {
     vfa(4).validate().expect("VFA validates")
+}
+
+/// The aircraft at the reference flight point (sea level, 10 m/s) and load factor `n`, 2 %
+/// structural damping, vortex-lattice lift slopes.
+fn aeroelastic(m: &ValidatedModel, n: f64) -> AeroelasticModel {
+    let flight = FlightPoint {
+        density: 1.225,
+        airspeed: 10.0,
+        load_factor: n,
+        gravity: STANDARD_GRAVITY,
+    };
+    AeroelasticModel::new(m, flight, 0.02, true).expect("aeroelastic VFA")
+}
+
+/// The softest wing of the VFA study: Î₁₁ = 0.25 by the box rule (paper Eq. 2–6).
+fn soft_wing_model() -> ValidatedModel {
+    apply(
+        &vfa(4),
+        &[DesignDelta::WingStiffness {
+            components: vec![],
+            normalised_i11: 0.25,
+        }],
+    )
+    .expect("stiffness delta")
+    .model
+    .validate()
+    .expect("valid")
 }
 
 /// The reference gust request (`examples/vfa-gust.json`) on the generated model.
@@ -172,15 +201,8 @@ fn stability_sweep_from_6_to_14_metres_per_second() {
 /// front view (y, z of every wing node, jig-relative body frame) that `docs/figures/` draws.
 #[test]
 fn one_g_shape_of_the_right_wing() {
-    use flexloads::analysis::{AeroelasticModel, FlightPoint, STANDARD_GRAVITY, TrimOptions, trim};
     let m = model();
-    let flight = FlightPoint {
-        density: 1.225,
-        airspeed: 10.0,
-        load_factor: 1.0,
-        gravity: STANDARD_GRAVITY,
-    };
-    let system = AeroelasticModel::new(&m, flight, 0.02, true).expect("aeroelastic VFA");
+    let system = aeroelastic(&m, 1.0);
     let lin = &system.structure.linear;
     // Component 1 is the right wing (`reference::vfa` order: fuselage, wing_right, …).
     let wing: Vec<usize> = (0..lin.positions.len())
@@ -223,26 +245,8 @@ fn one_g_shape_of_the_right_wing() {
 /// stages; strip incidence up to 12°), where Newton from the jig had diverged.
 #[test]
 fn soft_wing_linear_trim_settles_its_attitude() {
-    use flexloads::analysis::{AeroelasticModel, FlightPoint, STANDARD_GRAVITY, TrimOptions, trim};
-    use flexloads::study::{DesignDelta, apply};
-    let soft = apply(
-        &vfa(4),
-        &[DesignDelta::WingStiffness {
-            components: vec![],
-            normalised_i11: 0.25,
-        }],
-    )
-    .expect("stiffness delta")
-    .model
-    .validate()
-    .expect("valid");
-    let flight = FlightPoint {
-        density: 1.225,
-        airspeed: 10.0,
-        load_factor: 1.0,
-        gravity: STANDARD_GRAVITY,
-    };
-    let system = AeroelasticModel::new(&soft, flight, 0.02, true).expect("aeroelastic VFA");
+    let soft = soft_wing_model();
+    let system = aeroelastic(&soft, 1.0);
     for kinematics in [Kinematics::Linear, Kinematics::Nonlinear] {
         let t = trim(&system, kinematics, &TrimOptions::default()).expect("soft VFA trims");
         let r = &t.report;
@@ -256,28 +260,8 @@ fn soft_wing_linear_trim_settles_its_attitude() {
 /// failure.
 #[test]
 fn an_impossible_trim_says_why() {
-    use flexloads::analysis::{
-        AeroelasticModel, FlightPoint, STANDARD_GRAVITY, TrimError, TrimOptions, trim,
-    };
-    use flexloads::study::{DesignDelta, apply};
-    let soft = apply(
-        &vfa(4),
-        &[DesignDelta::WingStiffness {
-            components: vec![],
-            normalised_i11: 0.25,
-        }],
-    )
-    .expect("stiffness delta")
-    .model
-    .validate()
-    .expect("valid");
-    let flight = FlightPoint {
-        density: 1.225,
-        airspeed: 10.0,
-        load_factor: 3.0,
-        gravity: STANDARD_GRAVITY,
-    };
-    let system = AeroelasticModel::new(&soft, flight, 0.02, true).expect("aeroelastic VFA");
+    let soft = soft_wing_model();
+    let system = aeroelastic(&soft, 3.0);
     match trim(&system, Kinematics::Nonlinear, &TrimOptions::default()) {
         Ok(t) => panic!("a 3-g trim of the soft VFA at 10 m/s: {:?}", t.report),
         Err(e) => {
