@@ -479,19 +479,42 @@ components:
             - { $ref: "#/components/schemas/StickModelDocument" }
         parameters:
           type: array
+          description: "Each a preset of the paper (`parameter`) or a generic axis (`name`, `unit`, `deltas`); range and scheme alike."
           items:
-            type: object
-            required: [parameter, baseline, lower, upper, step, scheme]
-            properties:
-              parameter:
-                type: string
-                enum: [wing_stiffness, wing_position, tail_position, engine_position_x, engine_position_y, engine_mass]
-              label: { type: string }
-              baseline: { type: number }
-              lower: { type: number }
-              upper: { type: number }
-              step: { type: number }
-              scheme: { type: string, enum: [backward, forward, central] }
+            oneOf:
+              - type: object
+                description: "One of the paper's Table 1 parameters."
+                required: [parameter, baseline, lower, upper, step, scheme]
+                properties:
+                  parameter:
+                    type: string
+                    enum: [wing_stiffness, wing_position, tail_position, engine_position_x, engine_position_y, engine_mass]
+                  label: { type: string }
+                  baseline: { type: number }
+                  lower: { type: number }
+                  upper: { type: number }
+                  step: { type: number, exclusiveMinimum: 0 }
+                  scheme: { type: string, enum: [backward, forward, central] }
+              - type: object
+                description: "A generic parameter x driving design deltas on the user's components; each numeric field of a delta is a number or a linear map {a, b} = a + b·x."
+                required: [name, unit, deltas, baseline, lower, upper, step, scheme]
+                properties:
+                  name: { type: string, pattern: "^[A-Za-z0-9_-]+$" }
+                  unit: { type: string, description: "Unit of x, e.g. m, kg/kg, -." }
+                  label: { type: string }
+                  deltas:
+                    type: array
+                    minItems: 1
+                    items:
+                      type: object
+                      required: [kind]
+                      properties:
+                        kind: { type: string, enum: [wing_stiffness, translate, translate_symmetric, scale_mass, move_mass, scale_section] }
+                  baseline: { type: number }
+                  lower: { type: number }
+                  upper: { type: number }
+                  step: { type: number, exclusiveMinimum: 0 }
+                  scheme: { type: string, enum: [backward, forward, central] }
         flight: { $ref: "#/components/schemas/Flight" }
         gusts: { type: array, items: { $ref: "#/components/schemas/Gust" } }
         cs25_sweep: { type: object }
