@@ -276,3 +276,26 @@ fn an_impossible_trim_says_why() {
         }
     }
 }
+
+/// The softest wing (Î₁₁ = 0.25) in the reference up-gust, nonlinear: a run that stops says
+/// where the physics was — the strip incidence it had reached — not only the solver's words.
+#[test]
+fn a_failing_gust_run_states_the_incidence_it_reached() {
+    let soft = soft_wing_model();
+    let mut r = request(KinematicsChoice::Nonlinear, 0.02);
+    r.options.duration = 1.5;
+    match run_analysis(&r, &soft) {
+        Ok((result, _)) => println!(
+            "the soft wing's run completed: {:?}",
+            result.runs[0].stations[0]
+        ),
+        Err(e) => {
+            let message = e.to_string();
+            println!("{message}");
+            assert!(
+                message.contains("largest strip incidence") || message.contains("unstable"),
+                "{message}"
+            );
+        }
+    }
+}

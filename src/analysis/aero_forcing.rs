@@ -37,6 +37,8 @@ pub struct AeroForcing<'a> {
     /// The time and strip step of the last evaluation: a step converged at the iterate
     /// evaluated last, so `accept` need not evaluate the strips again.
     last: Option<(f64, StripStep)>,
+    /// Largest strip incidence |α_in + α_g| at the last accepted instant [rad].
+    pub accepted_incidence: f64,
     /// The last aero tangent and its (h, β′, γ′) bits.
     tangent_cache: Option<([u64; 3], NodeBlocks)>,
     /// The wing's effective angle at the accepted instants (the delayed downwash at the tail),
@@ -83,6 +85,7 @@ impl<'a> AeroForcing<'a> {
             step: 0.0,
             failure: None,
             last: None,
+            accepted_incidence: 0.0,
             tangent_cache: None,
             wing_angles,
             linear_flow: std::cell::RefCell::new(None),
@@ -386,6 +389,10 @@ impl Forcing for AeroForcing<'_> {
                 {
                     history.record(state.time, d.wing_angle(&targets, &lag));
                 }
+                self.accepted_incidence = targets
+                    .iter()
+                    .map(|[a, g]| (a + g).abs())
+                    .fold(0.0, f64::max);
                 self.lag = lag;
                 self.lag_rate = rate;
                 // A failure of a rejected first attempt of this step does not count.

@@ -12,7 +12,7 @@ use serde::Serialize;
 
 use super::aeroelastic::{AeroForcing, AeroelasticModel};
 use super::flight_motion::{MotionRecorder, RigidBodyHistory, TipDeflectionHistory};
-use super::trim::TrimState;
+use super::trim::{MAX_TRIM_INCIDENCE_DEG, TrimState};
 use crate::aero::GustEncounter;
 use crate::model::ValidatedModel;
 use crate::structure::{
@@ -110,8 +110,17 @@ pub struct GustResponse {
 /// Why a gust run stopped early.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum GustRunError {
-    #[error("time integration failed at t = {time:.4} s: {source}")]
-    Integration { time: f64, source: NonlinearError },
+    #[error(
+        "time integration failed at t = {time:.4} s ({source}); at the last converged instant \
+         the largest strip incidence was {incidence_deg:.1}°{validity}"
+    )]
+    Integration {
+        time: f64,
+        source: NonlinearError,
+        incidence_deg: f64,
+        /// What the incidence says of the model's validity there (empty within attached flow).
+        validity: &'static str,
+    },
     #[error("strip aerodynamics failed at t = {time:.4} s: {message}")]
     Aero { time: f64, message: String },
     #[error(
@@ -255,10 +264,20 @@ pub fn gust_response(
                     time: state.time,
                     message: e.to_string(),
                 },
-                None => GustRunError::Integration {
-                    time: state.time,
-                    source,
-                },
+                None => {
+                    let incidence_deg = forcing.accepted_incidence.to_degrees();
+                    GustRunError::Integration {
+                        time: state.time,
+                        source,
+                        incidence_deg,
+                        validity: if incidence_deg > MAX_TRIM_INCIDENCE_DEG {
+                            ", beyond the attached flow the strips' linear lift curve holds for \
+                             (no stall model): the response has left the model's range"
+                        } else {
+                            ""
+                        },
+                    }
+                }
             })?;
         if let Some(e) = &forcing.failure {
             return Err(GustRunError::Aero {
