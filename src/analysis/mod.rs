@@ -8,6 +8,7 @@ mod flutter;
 mod gust_response;
 mod model_summary;
 mod request;
+mod steady_aero;
 mod step_check;
 mod trim;
 mod trim_tangent;

@@ -8,14 +8,15 @@
 
 use std::sync::Arc;
 
-use nalgebra::{Vector3, Vector6};
+use nalgebra::Vector3;
 use serde::Serialize;
 
 use super::aeroelastic::{AeroelasticModel, state_at_rest};
-use super::trim_tangent::{StripColouring, steady_strip_loads};
+use super::steady_aero::{SteadyLoads, steady_loads};
+use super::trim_tangent::StripColouring;
 use crate::structure::{
-    Configuration, DynamicState, IterationCoefficients, Kinematics, NodalLoad, NonlinearStructure,
-    exp_map, log_map,
+    Configuration, DynamicState, IterationCoefficients, Kinematics, NonlinearStructure, exp_map,
+    log_map,
 };
 
 /// Settings of the trim solution.
@@ -123,65 +124,6 @@ pub enum TrimError {
 
 /// Largest strip incidence a trim may need: strip theory has a linear lift curve and no stall.
 pub const MAX_TRIM_INCIDENCE_DEG: f64 = 20.0;
-
-/// Steady strip loads with their lag states.
-struct SteadyLoads {
-    dead: Vec<NodalLoad>,
-    lag: Vec<f64>,
-    nodal: Vec<Vector6<f64>>,
-    /// Largest |α_in| of the strips [rad].
-    max_incidence: f64,
-    /// The wing's effective angle ᾱ_w that sets the downwash at the tail [rad].
-    wing_angle: Option<f64>,
-    /// Flow velocity at each strip's leading edge: the wing's downwash on the tail.
-    flow: Vec<Vector3<f64>>,
-}
-
-/// Steady strip loads (lags in equilibrium) as nodal loads, with the lag states.
-fn steady_loads(
-    system: &AeroelasticModel,
-    state: &DynamicState,
-    kinematics: Kinematics,
-    controls: &[f64],
-) -> Result<SteadyLoads, TrimError> {
-    let aero_error = |e: crate::aero::StripError| TrimError::Aero(e.to_string());
-    let mut flow = vec![Vector3::zeros(); system.aero.strips().len()];
-    let (mut loads, mut lag) =
-        steady_strip_loads(system, state, kinematics, controls, &flow).map_err(aero_error)?;
-    // The wing's steady downwash on the tail: the wing strips do not feel it, so the lags
-    // without it give the wing's angle, and the tail's lags are found again with it.
-    let mut wing_angle = None;
-    if let Some(d) = system.aero.downwash() {
-        let angle = d.steady_wing_angle(&lag);
-        d.add_velocities(angle, system.aero.flight(), &mut flow);
-        (loads, lag) =
-            steady_strip_loads(system, state, kinematics, controls, &flow).map_err(aero_error)?;
-        wing_angle = Some(angle);
-    }
-    let dead = loads
-        .nodal
-        .iter()
-        .enumerate()
-        .map(|(node, f)| NodalLoad {
-            node,
-            force: Vector3::new(f[0], f[1], f[2]),
-            moment: Vector3::new(f[3], f[4], f[5]),
-        })
-        .collect();
-    let max_incidence = loads
-        .strips
-        .iter()
-        .map(|l| l.incidence.abs())
-        .fold(0.0, f64::max);
-    Ok(SteadyLoads {
-        dead,
-        lag,
-        nodal: loads.nodal,
-        max_incidence,
-        wing_angle,
-        flow,
-    })
-}
 
 /// A trim with the wing's downwash on the tail is converged once the wing angle ᾱ_w that sets
 /// it changes by less than this between iterations [rad] (ε to a few 1e-10 rad; the round-off
@@ -402,7 +344,8 @@ fn trim_about(
     let mut worst = f64::INFINITY;
     let mut last_wing_angle: Option<f64> = None;
     for it in 1..=options.max_iterations {
-        let mut steady = steady_loads(system, &state, kinematics, &controls)?;
+        let mut steady = steady_loads(system, &state, kinematics, &controls)
+            .map_err(|e| TrimError::Aero(e.to_string()))?;
         let (max_incidence, wing_angle) = (steady.max_incidence, steady.wing_angle);
         // The tangent leaves out the downwash's dependence on the wing, so the iterations also
         // run until the wing angle that sets it has settled.

@@ -13,42 +13,13 @@ use std::collections::{BTreeMap, BTreeSet};
 use nalgebra::{Matrix6, Vector3, Vector6};
 
 use super::aeroelastic::AeroelasticModel;
-use crate::aero::{AeroLoads, AeroState, Kinematics as AeroKinematics, StripError};
+use super::steady_aero::steady_strip_loads;
+use crate::aero::StripError;
 use crate::structure::{Configuration, DynamicState, Kinematics, LinearStructure};
 
 /// Step of the differences: radians for rotations and controls, times the model's length scale
 /// for translations (central differences: error O(h²), round-off O(ε/h)).
 const STEP: f64 = 1e-6;
-
-/// Steady strip loads at a state in the flow `gust` at the strips' leading edges (the wing's
-/// downwash on the tail included there), with the lag states in equilibrium with it.
-pub(super) fn steady_strip_loads(
-    system: &AeroelasticModel,
-    state: &DynamicState,
-    kinematics: Kinematics,
-    controls: &[f64],
-    gust: &[Vector3<f64>],
-) -> Result<(AeroLoads, Vec<f64>), StripError> {
-    let (motions, _) = system.node_motions(state, kinematics);
-    let mode = match kinematics {
-        Kinematics::Linear => AeroKinematics::Linear,
-        Kinematics::Nonlinear => AeroKinematics::Nonlinear,
-    };
-    let zeros = vec![0.0; system.aero.lag_state_count()];
-    let probe = AeroState {
-        nodes: &motions,
-        accelerations: None,
-        lag: &zeros,
-        gust,
-        controls,
-        rotation_vectors: None,
-    };
-    let lag = system.aero.steady_lag_states(mode, &probe)?;
-    let loads = system
-        .aero
-        .evaluate(mode, &AeroState { lag: &lag, ..probe })?;
-    Ok((loads, lag))
-}
 
 /// Independent blocks differenced together, and the block each of their strips' rows belongs
 /// to mapped to the one block of the group that moves it.
