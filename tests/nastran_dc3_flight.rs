@@ -570,22 +570,14 @@ fn dc3_m3_cs25_gust_linear_and_nonlinear() {
     let cg = Vector3::from(conm2.cg.expect("CG"));
     let root = lin.positions[model.topology().elements[st.element].nodes[st.end]];
     let hand = hand_root_bending(model.model(), weight, cg, root.z);
-    // The same aircraft with every beam 100 times stiffer: the rigid wing the hand estimate is
-    // for (its 1-g tip deflection drops from 0.63 m to about 6 mm). At 1000× the linear trim
-    // converged or stalled (residual 1.2 N after 40 iterations) with the last digit of one
-    // CONM2 offset: an open robustness defect of the trim on very stiff models (issue note),
-    // not a property of the physics checked here.
-    let mut stiff = model.model().clone();
-    for e in stiff.components.iter_mut().flat_map(|c| &mut c.elements) {
-        let s = &mut e.section;
-        (s.ea, s.gj, s.ei1, s.ei2) = (1e2 * s.ea, 1e2 * s.gj, 1e2 * s.ei1, 1e2 * s.ei2);
-    }
-    let stiff = stiff.validate().expect("valid");
+    // The same aircraft with every beam 1000 times stiffer: the rigid wing the hand estimate
+    // is for (its 1-g tip deflection drops from 0.63 m to under 1 mm).
+    let stiff = stiffened(model.model(), 1e3);
     let stiff_system = self::system(&stiff, &r);
     let ts = trim(&stiff_system, Kinematics::Linear, &options).expect("trims");
     let rigid = outboard_moment(&stiff, &stiff_system, &ts, st.element, st.end).dot(&axis);
     println!(
-        "hand estimate {hand:.1} N·m; 100× stiffer aircraft {rigid:.1} N·m ({:+.3} %); the DC-3 \
+        "hand estimate {hand:.1} N·m; 1000× stiffer aircraft {rigid:.1} N·m ({:+.3} %); the DC-3 \
          {one_g:.1} N·m ({:+.3} %)",
         100.0 * (rigid / hand - 1.0),
         100.0 * (one_g / hand - 1.0)
@@ -652,4 +644,67 @@ fn dc3_study_runs_through_the_cli() {
         assert!(error.is_finite() && error >= 0.0 && change > 0.0, "{p}");
     }
     let _ = std::fs::remove_dir_all(&out_dir);
+}
+
+/// `model` with EA, GJ, EI₁ and EI₂ of every beam times `factor`.
+fn stiffened(model: &StickModel, factor: f64) -> ValidatedModel {
+    let mut stiff = model.clone();
+    for e in stiff.components.iter_mut().flat_map(|c| &mut c.elements) {
+        let s = &mut e.section;
+        (s.ea, s.gj, s.ei1, s.ei2) = (factor * s.ea, factor * s.gj, factor * s.ei1, factor * s.ei2);
+    }
+    stiff.validate().expect("valid")
+}
+
+/// A very stiff aircraft's linear trim is limited by round-off: its residual, the wing angle
+/// that sets the tail downwash and the expansion attitude wander at the floor (1e-8 rad for
+/// beams 1000× stiffer). It used to stall or converge with the last digit of one CONM2 offset
+/// (−0.6501 against −0.6501000000000001); the settle tests now accept a change whose lift is
+/// within the residual already accepted. The trims agree with each other and approach the
+/// rigid aircraft as 1/k.
+#[test]
+fn a_very_stiff_dc3_trims_whatever_the_last_digit_of_an_offset() {
+    let model = m3();
+    let r = request();
+    let controls = system(&model, &r).aero.strips().controls().to_vec();
+    let options = r.trim.options(&controls).expect("elevator exists");
+    let mut alphas = Vec::new();
+    for factor in [1e2, 1e3, 1e4] {
+        let mut pair = Vec::new();
+        for nudge in [false, true] {
+            let mut m = model.model().clone();
+            let offsets = m
+                .components
+                .iter_mut()
+                .flat_map(|c| &mut c.masses)
+                .flat_map(|m| &mut m.offset)
+                .filter(|o| **o == -0.6501);
+            let mut nudged = 0;
+            for o in offsets {
+                if nudge {
+                    *o = -0.650_100_000_000_000_1;
+                }
+                nudged += 1;
+            }
+            assert!(nudged > 0, "the M3 model has a CONM2 offset of -0.6501 m");
+            let stiff = stiffened(&m, factor);
+            let t = trim(&system(&stiff, &r), Kinematics::Linear, &options)
+                .unwrap_or_else(|e| panic!("{factor}× stiffer, nudged {nudge}: {e}"));
+            println!(
+                "{factor:e}× nudged {nudge}: α {:.9}°, {} iterations, largest residual {:.3e}",
+                t.report.angle_of_attack_deg, t.report.iterations, t.report.largest_residual
+            );
+            pair.push(t.report.angle_of_attack_deg);
+        }
+        // One ulp of one offset moves the CG by 1e-17 m: the trims agree to their round-off.
+        assert!((pair[0] - pair[1]).abs() < 1e-6, "{factor}: {pair:?}");
+        alphas.push(pair[0]);
+    }
+    // Elastic wash-out ∝ 1/k: the change from 1000× to 10 000× is a tenth of that from 100×
+    // to 1000× (within the floor's wander).
+    let (d1, d2) = (alphas[1] - alphas[0], alphas[2] - alphas[1]);
+    assert!(
+        (d2 / d1 - 0.1).abs() < 0.02,
+        "α {alphas:?}: steps {d1:e}, {d2:e}"
+    );
 }

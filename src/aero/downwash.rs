@@ -34,6 +34,8 @@ pub struct TailDownwash {
     wing: Vec<(usize, f64)>,
     /// Horizontal-tail strips.
     tail: Vec<usize>,
+    /// Σ c_lα·S over the horizontal-tail strips [m²].
+    tail_slope_area: f64,
 }
 
 impl TailDownwash {
@@ -63,8 +65,15 @@ impl TailDownwash {
             wing_centre,
             tail_point,
             wing: wing.iter().map(|&k| (k, slope_area(k) / total)).collect(),
+            tail_slope_area: tail.iter().map(|&k| slope_area(k).abs()).sum(),
             tail,
         })
+    }
+
+    /// Tail lift per unit change of ᾱ_w at dynamic pressure `q`, q·(dε/dα)·Σ_tail c_lα·S
+    /// [N/rad]: the steady force error an unsettled wing angle leaves on the tail.
+    pub fn tail_lift_per_wing_angle(&self, q: f64) -> f64 {
+        q * self.gradient.abs() * self.tail_slope_area
     }
 
     /// The delay τ = l_t/V of the downwash: the flight-path distance from the wing's centre to

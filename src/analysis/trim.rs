@@ -74,8 +74,15 @@ pub enum TrimError {
     NoTrimVariable,
     #[error("pitch trim variable {index} asked for, but the model has {count} control variable(s)")]
     PitchControlOutOfRange { index: usize, count: usize },
-    #[error("trim did not converge in {iterations} iterations (largest residual {residual:e} N)")]
-    NotConverged { iterations: usize, residual: f64 },
+    #[error(
+        "trim did not converge in {iterations} iterations (largest residual {residual:e} N; last \
+         change of the wing angle that sets the tail downwash {wing_angle_change:e} rad)"
+    )]
+    NotConverged {
+        iterations: usize,
+        residual: f64,
+        wing_angle_change: f64,
+    },
     #[error("trim Newton system is singular: {0}")]
     Singular(&'static str),
     #[error(
@@ -109,8 +116,9 @@ pub enum TrimError {
 pub const MAX_TRIM_INCIDENCE_DEG: f64 = 20.0;
 
 /// A trim with the wing's downwash on the tail is converged once the wing angle ᾱ_w that sets
-/// it changes by less than this between iterations [rad] (ε to a few 1e-10 rad; the round-off
-/// of the angle of a very stiff aircraft's floor-limited state is about 1e-11).
+/// it changes by less than this between iterations [rad] (ε to a few 1e-10 rad), or stops
+/// contracting at a change whose tail lift is within the residual already accepted: on a very
+/// stiff aircraft the floor-limited state's ᾱ_w wanders by 1e-8 rad (DC-3, beams 1000×).
 const WING_ANGLE_TOLERANCE: f64 = 1e-9;
 
 /// Re-linearisations of a linear trim at its own attitude before it is given up as not
@@ -118,7 +126,7 @@ const WING_ANGLE_TOLERANCE: f64 = 1e-9;
 const LINEARISATION_PASSES: usize = 8;
 
 /// A linear trim's reference attitude is settled when its support rotates by less than this
-/// [rad] from it.
+/// [rad] from it, or by less than the angle whose lift is within the residual accepted.
 const ATTITUDE_TOLERANCE: f64 = 1e-10;
 
 /// Trims the aircraft with `kinematics` and the pitch trim variable `options.pitch_control`.
@@ -146,6 +154,17 @@ pub fn trim(
     }
     let mut t = trim_about(system, kinematics, options, n, None)?;
     let mut iterations = t.report.iterations;
+    // q·Σ c_lα·S: the lift of a unit rotation of the whole aircraft (an upper bound) [N/rad].
+    let lift_per_angle = 0.5
+        * system.flight.density
+        * system.flight.airspeed.powi(2)
+        * system
+            .aero
+            .strips()
+            .strips()
+            .iter()
+            .map(|s| (s.lift_slope() * s.area).abs())
+            .sum::<f64>();
     let mut last_rotation = f64::INFINITY;
     let mut attitude = t.report.angle_of_attack_deg.to_radians();
     // The previous expansion attitude and its misfit g(a) = α(a) − a, for the secant.
@@ -161,7 +180,12 @@ pub fn trim(
         last_rotation = rotation;
         next.linearisation = Some(Arc::new(reference));
         t = next;
-        if rotation.abs() <= ATTITUDE_TOLERANCE {
+        // Settled, or no longer contracting at a rotation whose lift change is within the
+        // residual already accepted (a very stiff model's floor-limited attitude wanders by
+        // 1e-8 rad; the secant otherwise contracts by orders of magnitude per pass).
+        let stagnant = previous.is_some_and(|(_, g): (f64, f64)| rotation.abs() >= 0.5 * g.abs());
+        let noise = stagnant && rotation.abs() * lift_per_angle <= t.report.largest_residual;
+        if rotation.abs() <= ATTITUDE_TOLERANCE || noise {
             return Ok(t);
         }
         // Fixed point a = α(a): the plain update a + g contracts by the ratio of successive
@@ -297,8 +321,8 @@ fn trim_about(
     let weight = mp.mass * system.flight.gravity * load_factor;
     // Force scale of the convergence test: the weight, or (for n·g = 0) 1e-3 of q·S.
     let area: f64 = system.aero.strips().strips().iter().map(|s| s.area).sum();
-    let force_scale =
-        weight.max(1e-3 * 0.5 * system.flight.density * system.flight.airspeed.powi(2) * area);
+    let dynamic_pressure = 0.5 * system.flight.density * system.flight.airspeed.powi(2);
+    let force_scale = weight.max(1e-3 * dynamic_pressure * area);
     // Support: the independent node nearest to the CG; its translations and its roll.
     let support_block = lin
         .cg_reference_block()
@@ -335,18 +359,21 @@ fn trim_about(
     let colouring = (kinematics == Kinematics::Nonlinear).then(|| StripColouring::new(system));
     let mut worst = f64::INFINITY;
     let mut last_wing_angle: Option<f64> = None;
+    let mut last_change = f64::INFINITY;
     for it in 1..=options.max_iterations {
         let mut steady = steady_loads(system, &state, kinematics, &controls)
             .map_err(|e| TrimError::Aero(e.to_string()))?;
         let (max_incidence, wing_angle) = (steady.max_incidence, steady.wing_angle);
         // The tangent leaves out the downwash's dependence on the wing, so the iterations also
         // run until the wing angle that sets it has settled.
-        let downwash_settled = match (wing_angle, last_wing_angle) {
-            (None, _) => true,
-            (Some(a), Some(b)) => (a - b).abs() <= WING_ANGLE_TOLERANCE,
-            (Some(_), None) => false,
+        let wing_angle_change = match (wing_angle, last_wing_angle) {
+            (None, _) => Some(0.0),
+            (Some(a), Some(b)) => Some((a - b).abs()),
+            (Some(_), None) => None,
         };
         last_wing_angle = wing_angle;
+        let previous_change = last_change;
+        last_change = wing_angle_change.unwrap_or(f64::INFINITY);
         let mut case = system.gravity_at(load_factor);
         case.dead = std::mem::take(&mut steady.dead);
         let (mut r, mut t, floor) = match kinematics {
@@ -410,7 +437,18 @@ fn trim_about(
             .filter(|(i, _)| *i != roll)
             .map(|(_, x)| x.abs())
             .fold(0.0, f64::max);
-        if worst <= (options.tolerance * force_scale).max(floor) && downwash_settled {
+        let equilibrium = worst <= (options.tolerance * force_scale).max(floor);
+        let downwash_settled = wing_angle_change.is_some_and(|change| {
+            let tail_lift = system
+                .aero
+                .downwash()
+                .map_or(0.0, |d| d.tail_lift_per_wing_angle(dynamic_pressure));
+            // The lagged downwash contracts by ~1e-3 per iteration; a change that does not
+            // halve is the floor-limited state's wander.
+            let stagnant = change >= 0.5 * previous_change;
+            change <= WING_ANGLE_TOLERANCE || (stagnant && change * tail_lift <= worst)
+        });
+        if equilibrium && downwash_settled {
             if max_incidence.to_degrees() > MAX_TRIM_INCIDENCE_DEG {
                 return Err(TrimError::BeyondAttachedFlow {
                     incidence_deg: max_incidence.to_degrees(),
@@ -426,6 +464,7 @@ fn trim_about(
                 steady,
                 weight,
                 reactions,
+                worst,
                 it,
                 support_block,
                 pitch,
@@ -486,6 +525,7 @@ fn trim_about(
     Err(TrimError::NotConverged {
         iterations: options.max_iterations,
         residual: worst,
+        wing_angle_change: last_change,
     })
 }
 

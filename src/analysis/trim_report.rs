@@ -31,6 +31,9 @@ pub struct TrimReport {
     /// Roll moment reaction of the support (about the model x axis) left by the solution
     /// [N·m]: the trim holds roll; it vanishes for a mirror-symmetric aircraft.
     pub residual_roll_moment: f64,
+    /// Largest residual force or moment of the equilibrium at any DOF but the held roll
+    /// [N, N·m]: below the tolerance, or below the round-off floor of a very stiff model.
+    pub largest_residual: f64,
     /// The wing's downwash ε at the horizontal tail [deg], when the model has one and the
     /// vortex lattice gave its gradient.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -69,6 +72,7 @@ pub(super) fn finish(
     steady: SteadyLoads,
     weight: f64,
     reactions: [f64; 4],
+    largest_residual: f64,
     iterations: usize,
     support_block: usize,
     pitch: usize,
@@ -154,6 +158,7 @@ pub(super) fn finish(
             pitching_moment_about_cg: moment,
             residual_reactions: [reactions[0], reactions[1], reactions[2]],
             residual_roll_moment: reactions[3],
+            largest_residual,
             tail_downwash_deg: downwash,
             iterations,
             continuation_stages: None,
