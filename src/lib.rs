@@ -5,6 +5,7 @@ pub mod aero;
 pub mod analysis;
 pub mod api;
 pub mod jobs;
+pub mod kinematics;
 pub mod model;
 pub mod reference;
 pub mod store;

@@ -3,7 +3,7 @@
 //! symmetry, the linear mode as the exact linearisation of the nonlinear one, and large-angle
 //! kinematics.
 
-use flexloads::aero::linear::{COL_CONTROL, ROW_LOADS};
+use flexloads::aero::strip_block::{COL_CONTROL, ROW_LOADS};
 use flexloads::aero::{
     AeroOptions, AeroState, AeroStrips, ChordPoint, FlightCondition, GustDirection, GustEncounter,
     GustProfile, GustSign, Kinematics, NodeAcceleration, NodeMotion, StripAero, VlmOptions,

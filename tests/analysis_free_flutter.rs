@@ -6,7 +6,7 @@ mod common;
 
 use std::time::Instant;
 
-use flexloads::aero::{AeroState, Kinematics as AeroKinematics, NodeMotion};
+use flexloads::aero::{AeroState, NodeMotion};
 use flexloads::analysis::{
     AeroelasticModel, FlightPoint, FlutterError, FlutterOptions, FreeFlutterOptions,
     FreeStabilityResult, TrimError, TrimOptions, flutter_sweep, free_flutter_sweep,
@@ -179,10 +179,10 @@ fn rigid_derivatives(system: &AeroelasticModel, cg: Vector3<f64>) -> [[f64; 3]; 
             rotation_vectors: None,
         };
         let lag = aero
-            .steady_lag_states(AeroKinematics::Linear, &probe)
+            .steady_lag_states(Kinematics::Linear, &probe)
             .expect("lags");
         let out = aero
-            .evaluate(AeroKinematics::Linear, &AeroState { lag: &lag, ..probe })
+            .evaluate(Kinematics::Linear, &AeroState { lag: &lag, ..probe })
             .expect("loads");
         let (mut fz, mut my) = (0.0, 0.0);
         for (f, x) in out.nodal.iter().zip(&jig) {

@@ -8,7 +8,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use flexloads::aero::{AeroState, Kinematics as AeroKinematics};
+use flexloads::aero::AeroState;
 use flexloads::analysis::{
     AeroelasticModel, AnalysisRequest, FlightPoint, RunResult, STANDARD_GRAVITY, TrimSpec,
     TrimState, run_analysis, trim,
@@ -180,10 +180,7 @@ fn strip_balance(system: &AeroelasticModel, t: &TrimState, cg: Vector3<f64>) -> 
     if let Some(d) = sys.aero.downwash() {
         d.add_velocities(d.steady_wing_angle(&t.lag), sys.aero.flight(), &mut flow);
     }
-    let mode = match t.kinematics {
-        Kinematics::Linear => AeroKinematics::Linear,
-        Kinematics::Nonlinear => AeroKinematics::Nonlinear,
-    };
+    let mode = t.kinematics;
     let loads = sys
         .aero
         .evaluate(
@@ -353,7 +350,7 @@ fn outboard_moment(
     let loads = sys
         .aero
         .evaluate(
-            AeroKinematics::Linear,
+            Kinematics::Linear,
             &AeroState {
                 nodes: &motions,
                 accelerations: None,

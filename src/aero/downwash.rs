@@ -15,8 +15,9 @@
 
 use nalgebra::Vector3;
 
+use super::flow::FlightCondition;
+use super::indicial::{KUSSNER, LAG_STATES_PER_STRIP, WAGNER};
 use super::strips::AeroStrips;
-use super::unsteady::{FlightCondition, KUSSNER, LAG_STATES_PER_STRIP, WAGNER};
 use crate::model::ComponentKind;
 
 type V3 = Vector3<f64>;

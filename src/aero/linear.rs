@@ -14,59 +14,20 @@
 
 use nalgebra::{DMatrix, DVector, Matrix3, SMatrix, SVector, Vector3, Vector6};
 
+use super::flow::FlightCondition;
+use super::indicial::{KUSSNER, LAG_STATES_PER_STRIP, WAGNER};
 use super::linear_mirror::{StripMirror, mirror_node_load};
-use super::motion::{NodeMotion, kinematics, log_so3};
+use super::motion::{kinematics, log_so3};
+use super::node_motion::NodeMotion;
+use super::strip_block::*;
 use super::strips::{AeroStrip, AeroStrips, ChordPoint};
 use super::unsteady::{
-    AeroLoads, AeroOptions, AeroState, FlightCondition, KUSSNER, LAG_STATES_PER_STRIP, StripInputs,
-    StripLoad, WAGNER, strip_inputs, strip_loads,
+    AeroLoads, AeroOptions, AeroState, StripInputs, StripLoad, strip_inputs, strip_loads,
 };
 
 type V3 = Vector3<f64>;
-
-/// Inputs of a strip block.
-pub const COLS: usize = 44;
-/// Outputs of a strip block.
-pub const ROWS: usize = 27;
-/// First input column of each group.
-pub const COL_DISPLACEMENT: usize = 0;
-pub const COL_VELOCITY: usize = 12;
-pub const COL_ACCELERATION: usize = 24;
-pub const COL_LAG: usize = 36;
-pub const COL_GUST: usize = 40;
-pub const COL_CONTROL: usize = 43;
-/// First output row of each group.
-pub const ROW_LOADS: usize = 0;
-pub const ROW_LAG: usize = 12;
-pub const ROW_FORCE: usize = 16;
-pub const ROW_MOMENT: usize = 19;
-pub const ROW_CIRCULATORY: usize = 22;
-pub const ROW_GUST_LIFT: usize = 23;
-pub const ROW_APPARENT: usize = 24;
-pub const ROW_INCIDENCE: usize = 25;
-pub const ROW_GUST_ANGLE: usize = 26;
-
 type Row = SMatrix<f64, 1, COLS>;
 type Block3 = SMatrix<f64, 3, COLS>;
-
-/// The linearised loads of one strip.
-#[derive(Debug, Clone, PartialEq)]
-pub struct StripBlock {
-    /// Flat node indices of ends A and B.
-    pub nodes: [usize; 2],
-    /// Control variable of the strip, if any (column [`COL_CONTROL`]).
-    pub control: Option<usize>,
-    /// ∂out/∂y (layout in the module documentation).
-    pub matrix: SMatrix<f64, ROWS, COLS>,
-    /// Outputs at the expansion point.
-    pub reference: SVector<f64, ROWS>,
-    /// Lag states at the expansion point.
-    pub reference_lag: [f64; 4],
-    /// Control deflection at the expansion point.
-    pub reference_control: f64,
-    /// Airspeed seen by the strip at the expansion point (the free stream) [m/s].
-    pub reference_airspeed: f64,
-}
 
 /// Dense aerodynamic matrices of a whole model for eigenvalue analysis (small models; 6 rows
 /// and columns per node in flat node order, 4 lag states and 3 gust components per strip):

@@ -10,7 +10,7 @@
 
 use nalgebra::{SVector, Vector3, Vector6};
 
-use super::linear::{
+use super::strip_block::{
     COL_ACCELERATION, COL_CONTROL, COL_DISPLACEMENT, COL_GUST, COL_LAG, COL_VELOCITY, COLS,
     ROW_FORCE, ROW_LAG, ROW_LOADS, ROW_MOMENT, ROWS, StripBlock,
 };
@@ -146,7 +146,7 @@ fn close(a: &[f64], b: &[f64]) -> bool {
 mod tests {
     use super::*;
     use crate::aero::linear::LinearAero;
-    use crate::aero::unsteady::{AeroOptions, FlightCondition};
+    use crate::aero::{AeroOptions, FlightCondition};
 
     fn gbj_operator() -> (AeroStrips, LinearAero) {
         let model = crate::reference::gbj(1).validate().expect("GBJ");

@@ -17,7 +17,7 @@ use std::collections::BTreeSet;
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::motion::{NodeAcceleration, NodeMotion};
+use super::node_motion::{NodeAcceleration, NodeMotion};
 use super::vlm::VlmSolution;
 use crate::model::{ComponentKind, ValidatedModel};
 

@@ -6,8 +6,8 @@ use nalgebra::{Matrix6, Vector3};
 
 use super::aeroelastic::AeroelasticModel;
 use crate::aero::{
-    AeroState, GustDirection, GustEncounter, KUSSNER, Kinematics as AeroKinematics, NodeMotion,
-    StripError, WAGNER, WingAngleHistory,
+    AeroState, GustDirection, GustEncounter, KUSSNER, NodeMotion, StripError, WAGNER,
+    WingAngleHistory,
 };
 use crate::structure::{
     DynamicState, ExternalLoads, Forcing, IterationCoefficients, Kinematics, NodalLoad,
@@ -93,13 +93,6 @@ impl<'a> AeroForcing<'a> {
             mirrorable: kinematics == Kinematics::Linear
                 && gust.is_none_or(|g| g.profile().direction() == GustDirection::Vertical)
                 && system.strips_mirror_the_structure(),
-        }
-    }
-
-    fn mode(&self) -> AeroKinematics {
-        match self.kinematics {
-            Kinematics::Linear => AeroKinematics::Linear,
-            Kinematics::Nonlinear => AeroKinematics::Nonlinear,
         }
     }
 
@@ -196,7 +189,7 @@ impl<'a> AeroForcing<'a> {
     ) -> Result<Vec<Vector3<f64>>, StripError> {
         let aero = &self.system.aero;
         let mut v = match &self.gust {
-            Some(g) => aero.gust_at_leading_edges(self.mode(), motions, g, time)?,
+            Some(g) => aero.gust_at_leading_edges(self.kinematics, motions, g, time)?,
             None => vec![Vector3::zeros(); aero.strips().len()],
         };
         if let (Some(d), Some(angle)) = (aero.downwash(), self.delayed_wing_angle(time)) {

@@ -6,7 +6,7 @@ use std::sync::Arc;
 
 use nalgebra::{Matrix3, Matrix6, Vector3};
 
-use crate::aero::linear::{
+use crate::aero::strip_block::{
     COL_ACCELERATION, COL_CONTROL, COL_DISPLACEMENT, COL_LAG, COL_VELOCITY, ROW_INCIDENCE,
     ROW_LOADS,
 };

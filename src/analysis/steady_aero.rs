@@ -4,7 +4,7 @@
 use nalgebra::{Vector3, Vector6};
 
 use super::aeroelastic::AeroelasticModel;
-use crate::aero::{AeroLoads, AeroState, Kinematics as AeroKinematics, StripError};
+use crate::aero::{AeroLoads, AeroState, StripError};
 use crate::structure::{DynamicState, Kinematics, NodalLoad};
 
 /// Steady strip loads at a state in the flow `gust` at the strips' leading edges (the wing's
@@ -17,10 +17,7 @@ pub(super) fn steady_strip_loads(
     gust: &[Vector3<f64>],
 ) -> Result<(AeroLoads, Vec<f64>), StripError> {
     let (motions, _) = system.node_motions(state, kinematics);
-    let mode = match kinematics {
-        Kinematics::Linear => AeroKinematics::Linear,
-        Kinematics::Nonlinear => AeroKinematics::Nonlinear,
-    };
+    let mode = kinematics;
     let zeros = vec![0.0; system.aero.lag_state_count()];
     let probe = AeroState {
         nodes: &motions,

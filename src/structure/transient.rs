@@ -8,13 +8,7 @@ use super::configuration::Configuration;
 use super::constraints::NodeDofs;
 use super::nonlinear::LoadCase;
 
-/// Which equations are integrated.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Kinematics {
-    Linear,
-    Nonlinear,
-}
+pub use crate::kinematics::Kinematics;
 
 /// Generalised-α coefficients (Chung & Hulbert 1993).
 #[derive(Debug, Clone, Copy, PartialEq)]

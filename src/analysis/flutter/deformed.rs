@@ -15,12 +15,10 @@ use nalgebra::{DMatrix, DVector, Matrix3, Matrix6, Vector3, Vector6};
 
 use super::FlutterError;
 use super::system::{AeroModal, ModalSystem, StructuralModal, WAGNER_STATES};
-use crate::aero::{
-    AeroState, Kinematics as AeroKinematics, LAG_STATES_PER_STRIP, NodeAcceleration, NodeMotion,
-    StripAero,
-};
+use crate::aero::{AeroState, LAG_STATES_PER_STRIP, NodeAcceleration, NodeMotion, StripAero};
 use crate::structure::{
-    Configuration, LinearStructure, LoadCase, ModalAnalysis, NodeDofs, NonlinearStructure,
+    Configuration, Kinematics, LinearStructure, LoadCase, ModalAnalysis, NodeDofs,
+    NonlinearStructure,
 };
 
 /// Relative step of the central differences.
@@ -142,7 +140,7 @@ fn loads(
 ) -> Result<(Vec<f64>, Vec<f64>), FlutterError> {
     let (nodes, acc) = node_motions(linear, config, v, a);
     let out = aero.evaluate(
-        AeroKinematics::Nonlinear,
+        Kinematics::Nonlinear,
         &AeroState {
             nodes: &nodes,
             accelerations: Some(&acc),
@@ -175,7 +173,7 @@ fn steady_loads(
     let (nodes, _) = node_motions(linear, config, &zeros, &zeros);
     let controls = vec![0.0; aero.strips().controls().len()];
     let lag = aero.steady_lag_states(
-        AeroKinematics::Nonlinear,
+        Kinematics::Nonlinear,
         &AeroState {
             nodes: &nodes,
             accelerations: None,

@@ -11,7 +11,7 @@ use nalgebra::{DMatrix, SMatrix};
 
 use super::FlutterError;
 use crate::aero::StripBlock;
-use crate::aero::linear::{
+use crate::aero::strip_block::{
     COL_ACCELERATION, COL_DISPLACEMENT, COL_LAG, COL_VELOCITY, COLS, ROW_LAG, ROW_LOADS, ROWS,
 };
 use crate::structure::LinearStructure;
