@@ -21,8 +21,6 @@ use crate::structure::{
     ModalAnalysis, ModalDamping, NodeDofs, NonlinearStructure, StructureError, exp_map,
 };
 
-pub use super::aero_forcing::AeroForcing;
-
 /// Standard gravity [m/s²].
 pub const STANDARD_GRAVITY: f64 = 9.80665;
 

@@ -10,7 +10,8 @@ use std::time::Instant;
 use nalgebra::{SVector, Vector3};
 use serde::Serialize;
 
-use super::aeroelastic::{AeroForcing, AeroelasticModel};
+use super::aero_forcing::AeroForcing;
+use super::aeroelastic::AeroelasticModel;
 use super::flight_motion::{MotionRecorder, RigidBodyHistory, TipDeflectionHistory};
 use super::trim::{MAX_TRIM_INCIDENCE_DEG, TrimState};
 use crate::aero::GustEncounter;

@@ -15,9 +15,9 @@ mod trim;
 mod trim_report;
 mod trim_tangent;
 
+pub use aero_forcing::AeroForcing;
 pub use aeroelastic::{
-    AeroForcing, AeroelasticError, AeroelasticModel, FlightPoint, STANDARD_GRAVITY, VlmCache,
-    state_at_rest,
+    AeroelasticError, AeroelasticModel, FlightPoint, STANDARD_GRAVITY, VlmCache, state_at_rest,
 };
 pub use flight_motion::{MotionRecorder, RigidBodyHistory, TipDeflectionHistory};
 pub use flutter::{

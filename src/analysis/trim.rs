@@ -17,7 +17,7 @@ use nalgebra::Vector3;
 use super::aeroelastic::{AeroelasticModel, state_at_rest};
 use super::steady_aero::steady_loads;
 use super::trim_report::finish;
-pub use super::trim_report::{ControlSurfaceReport, TrimReport};
+pub use super::trim_report::{ControlSurfaceReport, TrimReport, TrimState};
 use super::trim_tangent::StripColouring;
 use crate::structure::{
     Configuration, DynamicState, IterationCoefficients, Kinematics, NonlinearStructure, exp_map,
@@ -41,29 +41,6 @@ impl Default for TrimOptions {
             tolerance: 1e-10,
             pitch_control: 0,
         }
-    }
-}
-
-/// A trimmed equilibrium.
-#[derive(Debug, Clone)]
-pub struct TrimState {
-    pub kinematics: Kinematics,
-    /// Structural state at rest (the dynamic state a gust run starts from).
-    pub state: DynamicState,
-    /// Control (trim variable) values, e.g. the HTP incidence [rad].
-    pub controls: Vec<f64>,
-    /// Quasi-steady lag states of the trimmed strips.
-    pub lag: Vec<f64>,
-    pub report: TrimReport,
-    /// Linear trims: the aircraft in model axes at the trimmed attitude with its strips expanded
-    /// there — the system a linear gust run from this trim integrates ([`TrimState::system`]).
-    pub linearisation: Option<Arc<AeroelasticModel>>,
-}
-
-impl TrimState {
-    /// The aeroelastic system this trim is an equilibrium of: its linearisation, or `base`.
-    pub fn system<'a>(&'a self, base: &'a AeroelasticModel) -> &'a AeroelasticModel {
-        self.linearisation.as_deref().unwrap_or(base)
     }
 }
 

@@ -1,13 +1,38 @@
-//! What a trim reports (DESIGN §7): attitude, trim variables and the control surfaces the
-//! pitch trim deflects, lift and pitching moment of the converged loads, residual reactions.
+//! A trimmed equilibrium and what it reports (DESIGN §7): attitude, trim variables and the
+//! control surfaces the pitch trim deflects, lift and pitching moment of the converged loads,
+//! residual reactions.
+
+use std::sync::Arc;
 
 use nalgebra::Vector3;
 use serde::Serialize;
 
 use super::aeroelastic::AeroelasticModel;
 use super::steady_aero::SteadyLoads;
-use super::trim::TrimState;
 use crate::structure::{DynamicState, Kinematics, log_map};
+
+/// A trimmed equilibrium.
+#[derive(Debug, Clone)]
+pub struct TrimState {
+    pub kinematics: Kinematics,
+    /// Structural state at rest (the dynamic state a gust run starts from).
+    pub state: DynamicState,
+    /// Control (trim variable) values, e.g. the HTP incidence [rad].
+    pub controls: Vec<f64>,
+    /// Quasi-steady lag states of the trimmed strips.
+    pub lag: Vec<f64>,
+    pub report: TrimReport,
+    /// Linear trims: the aircraft in model axes at the trimmed attitude with its strips expanded
+    /// there — the system a linear gust run from this trim integrates ([`TrimState::system`]).
+    pub linearisation: Option<Arc<AeroelasticModel>>,
+}
+
+impl TrimState {
+    /// The aeroelastic system this trim is an equilibrium of: its linearisation, or `base`.
+    pub fn system<'a>(&'a self, base: &'a AeroelasticModel) -> &'a AeroelasticModel {
+        self.linearisation.as_deref().unwrap_or(base)
+    }
+}
 
 /// What a loads engineer checks on a trim.
 #[derive(Debug, Clone, PartialEq, Serialize)]

@@ -8,6 +8,7 @@ pub mod nastran;
 mod planform;
 mod schema_words;
 mod section;
+mod si_conversion;
 mod split;
 mod stick;
 mod topology;

@@ -41,52 +41,18 @@ use std::collections::BTreeMap;
 use nalgebra::DMatrix;
 use serde::Serialize;
 
-use super::free_basis::{FreeBasis, deformed_basis, jig_basis};
-use super::free_roots::{SpeedAnalysis, classify};
+use super::free_basis::{FreeBasis, RIGID_MOTIONS, RigidMotion, deformed_basis, jig_basis};
+use super::free_roots::{FreeSpeedPoint, SpeedAnalysis, classify};
 use super::system::{AeroModal, ModalSystem, eigen_roots};
 use super::{FlutterError, FlutterOptions, StabilityResult, bisect, deformed, sweep};
 use crate::aero::AeroStrips;
 use crate::analysis::aeroelastic::{AeroelasticModel, FlightPoint, STANDARD_GRAVITY};
-use crate::analysis::trim::{TrimOptions, TrimReport, TrimState, trim};
+use crate::analysis::trim::{TrimOptions, TrimState, trim};
 use crate::model::ValidatedModel;
 use crate::structure::Kinematics;
 
 /// Roots with |λ| below this fraction of V/c̄ are neutral rigid-body roots.
 const NEUTRAL: f64 = 1e-6;
-
-/// The rigid-body freedoms of the basis (surge is held by thrust = drag).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum RigidMotion {
-    /// Translation along y.
-    Sideslip,
-    /// Translation along z.
-    Heave,
-    /// Rotation about x through the CG.
-    Roll,
-    /// Rotation about y through the CG.
-    Pitch,
-    /// Rotation about z through the CG.
-    Yaw,
-}
-
-/// Basis order of the rigid-body columns (after the elastic modes).
-pub const RIGID_MOTIONS: [RigidMotion; 5] = [
-    RigidMotion::Sideslip,
-    RigidMotion::Heave,
-    RigidMotion::Roll,
-    RigidMotion::Pitch,
-    RigidMotion::Yaw,
-];
-
-impl RigidMotion {
-    pub(super) fn longitudinal(self) -> bool {
-        matches!(self, RigidMotion::Heave | RigidMotion::Pitch)
-    }
-    fn translation(self) -> bool {
-        matches!(self, RigidMotion::Sideslip | RigidMotion::Heave)
-    }
-}
 
 /// Settings of the free-aircraft stability sweep.
 #[derive(Debug, Clone, PartialEq)]
@@ -111,34 +77,6 @@ impl FreeFlutterOptions {
             trim: TrimOptions::default(),
         }
     }
-}
-
-/// A rigid-body-dominated root.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct BodyRoot {
-    pub re: f64,
-    pub im: f64,
-    /// Undamped natural frequency |λ| [rad/s].
-    pub natural_frequency: f64,
-    /// −Re λ/|λ|.
-    pub damping_ratio: f64,
-    /// Share of the root's kinetic energy in the rigid-body freedoms of its group
-    /// (longitudinal for the short period, lateral for the Dutch roll).
-    pub rigid_fraction: f64,
-}
-
-/// The free-aircraft data at one sweep speed.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct FreeSpeedPoint {
-    /// [m/s]
-    pub speed: f64,
-    pub trim: TrimReport,
-    pub short_period: Option<BodyRoot>,
-    pub dutch_roll: Option<BodyRoot>,
-    /// Roots with |λ| < 10⁻⁶ V/c̄ (flight-path angle, heading, bank angle).
-    pub neutral_roots: usize,
-    /// No non-neutral root has Re λ/|λ| above the damping tolerance (or Re > 0 when real).
-    pub stable: bool,
 }
 
 /// An instability of the free aircraft.

@@ -3,13 +3,47 @@
 //! deformed trim, with the structural modal matrices of the aeroelastic system.
 
 use nalgebra::{DMatrix, Vector3};
+use serde::Serialize;
 
-use super::free_aircraft::{RIGID_MOTIONS, RigidMotion};
 use super::system::StructuralModal;
 use super::{FlutterError, deformed, system::node_shapes};
 use crate::structure::{
     Configuration, LinearStructure, LoadCase, ModalAnalysis, NonlinearStructure,
 };
+
+/// The rigid-body freedoms of the basis (surge is held by thrust = drag).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RigidMotion {
+    /// Translation along y.
+    Sideslip,
+    /// Translation along z.
+    Heave,
+    /// Rotation about x through the CG.
+    Roll,
+    /// Rotation about y through the CG.
+    Pitch,
+    /// Rotation about z through the CG.
+    Yaw,
+}
+
+/// Basis order of the rigid-body columns (after the elastic modes).
+pub const RIGID_MOTIONS: [RigidMotion; 5] = [
+    RigidMotion::Sideslip,
+    RigidMotion::Heave,
+    RigidMotion::Roll,
+    RigidMotion::Pitch,
+    RigidMotion::Yaw,
+];
+
+impl RigidMotion {
+    pub(super) fn longitudinal(self) -> bool {
+        matches!(self, RigidMotion::Heave | RigidMotion::Pitch)
+    }
+    pub(super) fn translation(self) -> bool {
+        matches!(self, RigidMotion::Sideslip | RigidMotion::Heave)
+    }
+}
 
 /// A basis of elastic modes and rigid-body motions with the structural modal matrices.
 pub(super) struct FreeBasis {

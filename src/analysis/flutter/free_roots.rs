@@ -3,11 +3,39 @@
 //! rigid-body flutter or static instability, short period and Dutch roll.
 
 use nalgebra::DMatrix;
+use serde::Serialize;
 
-use super::free_aircraft::{BodyRoot, FreeSpeedPoint, RIGID_MOTIONS};
-use super::free_basis::FreeBasis;
+use super::free_basis::{FreeBasis, RIGID_MOTIONS};
 use super::system::{Analysis, SystemRoot};
 use crate::analysis::trim::TrimReport;
+
+/// A rigid-body-dominated root.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct BodyRoot {
+    pub re: f64,
+    pub im: f64,
+    /// Undamped natural frequency |λ| [rad/s].
+    pub natural_frequency: f64,
+    /// −Re λ/|λ|.
+    pub damping_ratio: f64,
+    /// Share of the root's kinetic energy in the rigid-body freedoms of its group
+    /// (longitudinal for the short period, lateral for the Dutch roll).
+    pub rigid_fraction: f64,
+}
+
+/// The free-aircraft data at one sweep speed.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FreeSpeedPoint {
+    /// [m/s]
+    pub speed: f64,
+    pub trim: TrimReport,
+    pub short_period: Option<BodyRoot>,
+    pub dutch_roll: Option<BodyRoot>,
+    /// Roots with |λ| < 10⁻⁶ V/c̄ (flight-path angle, heading, bank angle).
+    pub neutral_roots: usize,
+    /// No non-neutral root has Re λ/|λ| above the damping tolerance (or Re > 0 when real).
+    pub stable: bool,
+}
 
 /// Kinetic-energy shares of a root's modal velocity: (rigid, longitudinal rigid, lateral rigid).
 fn energy_shares(root: &SystemRoot, mass: &DMatrix<f64>, elastic: usize) -> (f64, f64, f64) {

@@ -44,9 +44,10 @@ pub use divergence::{
     DIVERGENCE_MODES, StaticDivergence, divergence_behind, divergence_note, static_divergence,
 };
 pub use free_aircraft::{
-    BodyRoot, FreeFlutterOptions, FreeInstability, FreeSpeedPoint, FreeStabilityResult,
-    RIGID_MOTIONS, RigidMotion, free_flutter_sweep,
+    FreeFlutterOptions, FreeInstability, FreeStabilityResult, free_flutter_sweep,
 };
+pub use free_basis::{RIGID_MOTIONS, RigidMotion};
+pub use free_roots::{BodyRoot, FreeSpeedPoint};
 pub use nonlinear::{
     NonlinearFlutterOptions, NonlinearFlutterPoint, StaticDeflection, nonlinear_flutter,
 };
