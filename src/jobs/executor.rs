@@ -11,9 +11,9 @@ use crate::analysis::{
     AeroelasticModel, FlightPoint, GustResponse, GustRunOptions, RunResult, STANDARD_GRAVITY,
     TrimState, gust_response, trim,
 };
+use crate::kinematics::Kinematics;
 use crate::model::{StickModel, ValidatedModel};
 use crate::store::SeriesSet;
-use crate::structure::Kinematics;
 
 /// A completed run: peaks and diagnostics, and the time histories.
 #[derive(Debug, Clone, PartialEq)]

@@ -5,9 +5,9 @@
 use serde::{Deserialize, Serialize};
 
 use crate::analysis::{AnalysisOptions, FlightSpec, GustSpec, TrimSpec};
+use crate::kinematics::Kinematics;
 use crate::model::StickModel;
 use crate::store::{NewRun, sha256_hex};
-use crate::structure::Kinematics;
 use crate::study::CODE_VERSION;
 
 /// The specification a worker reads from the queue (the model travels by hash).

@@ -12,7 +12,7 @@ use crate::analysis::{
     AeroelasticModel, FlightPoint, GustRunOptions, STANDARD_GRAVITY, TrimOptions, VlmCache,
     gust_response, trim,
 };
-use crate::structure::Kinematics;
+use crate::kinematics::Kinematics;
 use crate::study::{PeakPair, PeaksError, StudyPlan, StudyResults, evaluate};
 
 /// One analysis that could not be completed, with its stated reason.

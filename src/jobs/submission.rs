@@ -11,11 +11,11 @@ use super::run_spec::{CanonicalModel, RunSpec, new_run};
 use crate::analysis::{
     AnalysisRequest, KinematicsChoice, ModelSource, ModelSummary, SUMMARY_MODES,
 };
+use crate::kinematics::Kinematics;
 use crate::model::{
     MALFORMED_JSON, ModelError, StickModel, ValidatedModel, ValidationIssue, read_document,
 };
 use crate::store::NewRun;
-use crate::structure::Kinematics;
 use crate::study::{KINEMATICS, StudyDefinition, StudyError, StudyPlan, plan};
 
 /// Bounds on what one request may ask for.
