@@ -13,6 +13,7 @@ mod steady_aero;
 mod step_check;
 mod trim;
 mod trim_report;
+mod trim_step;
 mod trim_tangent;
 
 pub use aero_forcing::AeroForcing;

@@ -18,10 +18,9 @@ use super::aeroelastic::{AeroelasticModel, state_at_rest};
 use super::steady_aero::steady_loads;
 use super::trim_report::finish;
 pub use super::trim_report::{ControlSurfaceReport, TrimReport, TrimState};
+use super::trim_step::{TrimEquations, TrimSupport, apply, bordered_step, equations};
 use super::trim_tangent::StripColouring;
-use crate::structure::{
-    Configuration, DynamicState, IterationCoefficients, Kinematics, NonlinearStructure, exp_map,
-};
+use crate::structure::{Configuration, Kinematics, NonlinearStructure, exp_map};
 
 /// Settings of the trim solution.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -185,9 +184,6 @@ pub fn trim(
     })
 }
 
-/// Largest node rotation of one nonlinear trim iteration [rad].
-const MAX_ROTATION_STEP: f64 = 0.25;
-
 /// Load-factor stages of a nonlinear trim that did not converge from the jig in one go.
 const CONTINUATION_STAGES: [usize; 2] = [4, 16];
 
@@ -300,17 +296,7 @@ fn trim_about(
     let area: f64 = system.aero.strips().strips().iter().map(|s| s.area).sum();
     let dynamic_pressure = 0.5 * system.flight.density * system.flight.airspeed.powi(2);
     let force_scale = weight.max(1e-3 * dynamic_pressure * area);
-    // Support: the independent node nearest to the CG; its translations and its roll.
-    let support_block = lin
-        .cg_reference_block()
-        .ok_or(TrimError::Singular("no independent node"))?;
-    let support = [
-        6 * support_block,
-        6 * support_block + 1,
-        6 * support_block + 2,
-    ];
-    let roll = 6 * support_block + 3;
-    let held = [support[0], support[1], support[2], roll];
+    let support = TrimSupport::of(system)?;
     let vertical = system.vertical();
     let blocks = lin.dofs.owners.len();
     let (mut state, mut controls) = match start {
@@ -324,14 +310,6 @@ fn trim_about(
             vec![0.0; system.control_count()],
         ),
     };
-    let static_c = IterationCoefficients {
-        step: f64::INFINITY,
-        beta_p: 0.0,
-        gamma_p: 0.0,
-        tangent: true,
-        mirror_symmetric: false,
-    };
-    let reference = Configuration::reference(lin);
     // Linear trims take the exact jig operator, nonlinear ones differences at the current shape.
     let colouring = (kinematics == Kinematics::Nonlinear).then(|| StripColouring::new(system));
     let mut worst = f64::INFINITY;
@@ -353,65 +331,26 @@ fn trim_about(
         last_change = wing_angle_change.unwrap_or(f64::INFINITY);
         let mut case = system.gravity_at(load_factor);
         case.dead = std::mem::take(&mut steady.dead);
-        let (mut r, mut t, floor) = match kinematics {
-            Kinematics::Nonlinear => {
-                let l = s.linearise(&state.configuration, &case, 1.0, true);
-                (
-                    l.residual,
-                    l.tangent.ok_or(TrimError::Singular("no tangent"))?,
-                    l.roundoff_floor,
-                )
-            }
-            Kinematics::Linear => {
-                let q = linear_q(s, &state);
-                let kq = lin.stiffness.as_ref() * faer::Mat::from_fn(q.len(), 1, |i, _| q[i]);
-                let ext = s.external_loads(&reference, &case, 1.0, false);
-                let values = s.stiffness_values();
-                let k_max = values.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-                let q_max = lin.positions.iter().fold(1.0_f64, |m, x| m.max(x.amax()));
-                let floor = 64.0 * f64::EPSILON * k_max * q_max;
-                (
-                    (0..q.len()).map(|i| kq[(i, 0)] + ext.residual[i]).collect(),
-                    values,
-                    floor,
-                )
-            }
-        };
-        let mut g = vec![0.0; s.dof_count()];
-        if let Some(colouring) = &colouring {
-            // The tangent and the control column at the deformed state (follower lift).
-            let aero_error = |e: crate::aero::StripError| TrimError::Aero(e.to_string());
-            let flow = &steady.flow;
-            for (ra, rb, k) in colouring
-                .tangent(system, &state, &controls, flow)
-                .map_err(aero_error)?
-            {
-                s.pattern().add(&mut t, ra, rb, &k);
-            }
-            g = StripColouring::control_column(system, &state, &controls, pitch, flow)
-                .map_err(aero_error)?;
-        } else {
-            for (a, b, k) in system.aero_tangent(static_c, &|_, _| 1.0) {
-                if let (Some((ra, ba, _)), Some((rb, bb, _))) =
-                    (reference.link(lin, a), reference.link(lin, b))
-                {
-                    s.pattern().add(&mut t, ra, rb, &(ba.transpose() * k * bb));
-                }
-            }
-            for (node, f) in system.control_derivative(pitch) {
-                if let Some((first, b, _)) = reference.link(lin, node) {
-                    let fr = b.transpose() * f;
-                    for i in 0..6 {
-                        g[first + i] += fr[i];
-                    }
-                }
-            }
-        }
+        let TrimEquations {
+            residual: r,
+            tangent: t,
+            control_column: g,
+            floor,
+        } = equations(
+            system,
+            &state,
+            &controls,
+            pitch,
+            kinematics,
+            &case,
+            &steady.flow,
+            colouring.as_ref(),
+        )?;
         // The roll reaction is reported, not enforced (it vanishes for a symmetric aircraft).
         worst = r
             .iter()
             .enumerate()
-            .filter(|(i, _)| *i != roll)
+            .filter(|(i, _)| *i != support.roll)
             .map(|(_, x)| x.abs())
             .fold(0.0, f64::max);
         let equilibrium = worst <= (options.tolerance * force_scale).max(floor);
@@ -432,7 +371,8 @@ fn trim_about(
                     limit_deg: MAX_TRIM_INCIDENCE_DEG,
                 });
             }
-            let reactions = [r[support[0]], r[support[1]], r[support[2]], r[roll]];
+            let [x, y, z] = support.translations;
+            let reactions = [r[x], r[y], r[z], r[support.roll]];
             return Ok(finish(
                 system,
                 kinematics,
@@ -443,59 +383,22 @@ fn trim_about(
                 reactions,
                 worst,
                 it,
-                support_block,
+                support.block,
                 pitch,
             ));
         }
-        // The lift equation: the support reaction along the flight-path vertical.
-        let (vx, vz) = (vertical.x, vertical.z);
-        let k_row: Vec<f64> = s
-            .pattern()
-            .row(&t, support[0])
-            .iter()
-            .zip(s.pattern().row(&t, support[2]))
-            .map(|(a, b)| vx * a + vz * b)
-            .collect();
-        let (rz, gz) = (
-            vx * r[support[0]] + vz * r[support[2]],
-            vx * g[support[0]] + vz * g[support[2]],
-        );
-        s.pattern().constrain(&mut t, &held);
-        for &d in &held {
-            r[d] = 0.0;
-            g[d] = 0.0;
-        }
-        let lu = s.factorize(t).ok_or(TrimError::Singular("tangent"))?;
-        let neg_r: Vec<f64> = r.iter().map(|x| -x).collect();
-        let neg_g: Vec<f64> = g.iter().map(|x| -x).collect();
-        let x1 = NonlinearStructure::solve(&lu, &neg_r).ok_or(TrimError::Singular("solve"))?;
-        let x2 = NonlinearStructure::solve(&lu, &neg_g).ok_or(TrimError::Singular("solve"))?;
-        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
-        let denominator = dot(&k_row, &x2) + gz;
-        if denominator == 0.0 || !denominator.is_finite() {
-            return Err(TrimError::Singular(
-                "the trim variable does not change the lift balance",
-            ));
-        }
-        let d_control = (-rz - dot(&k_row, &x1)) / denominator;
-        let mut dq: Vec<f64> = x1.iter().zip(&x2).map(|(a, b)| a + b * d_control).collect();
-        let mut d_control = d_control;
-        if kinematics == Kinematics::Nonlinear {
-            // Damped Newton: the linear prediction of a soft wing's first step can turn its
-            // tip by more than a radian; the step is shortened along the Newton direction so
-            // that no node turns by more than MAX_ROTATION_STEP (convergence is still tested
-            // on the full residual).
-            let largest = dq
-                .iter()
-                .enumerate()
-                .filter(|(i, _)| i % 6 >= 3)
-                .fold(0.0_f64, |m, (_, x)| m.max(x.abs()));
-            if largest > MAX_ROTATION_STEP {
-                let scale = MAX_ROTATION_STEP / largest;
-                dq.iter_mut().for_each(|x| *x *= scale);
-                d_control *= scale;
-            }
-        }
+        let (dq, d_control) = bordered_step(
+            s,
+            TrimEquations {
+                residual: r,
+                tangent: t,
+                control_column: g,
+                floor,
+            },
+            &support,
+            vertical,
+            kinematics,
+        )?;
         controls[pitch] += d_control;
         apply(s, &mut state, &dq, kinematics);
     }
@@ -504,33 +407,4 @@ fn trim_about(
         residual: worst,
         wing_angle_change: last_change,
     })
-}
-
-/// Reduced displacement of a linear-kinematics state.
-fn linear_q(s: &NonlinearStructure, state: &DynamicState) -> Vec<f64> {
-    let lin = &s.linear;
-    let mut q = vec![0.0; s.dof_count()];
-    for (b, &node) in lin.dofs.owners.iter().enumerate() {
-        let u = state.configuration.nodes[node].x - lin.positions[node];
-        let th = state.rotations[b];
-        q[6 * b..6 * b + 6].copy_from_slice(&[u.x, u.y, u.z, th.x, th.y, th.z]);
-    }
-    q
-}
-
-fn apply(s: &NonlinearStructure, state: &mut DynamicState, dq: &[f64], kinematics: Kinematics) {
-    match kinematics {
-        Kinematics::Nonlinear => state.configuration.update(&s.linear, dq),
-        Kinematics::Linear => {
-            for (b, &node) in s.linear.dofs.owners.iter().enumerate() {
-                state.configuration.nodes[node].x +=
-                    Vector3::new(dq[6 * b], dq[6 * b + 1], dq[6 * b + 2]);
-                state.rotations[b] += Vector3::new(dq[6 * b + 3], dq[6 * b + 4], dq[6 * b + 5]);
-            }
-            // Slaves follow by the linear link, as in the gust run.
-            state
-                .configuration
-                .follow_masters_linear(&s.linear, &state.rotations);
-        }
-    }
 }
