@@ -280,9 +280,43 @@ fn mapping_errors_name_their_json_path() {
         Err(e) => e.to_string(),
     };
     let e = parse(r#"{"components": [{"name": "w", "kind": "wing", "grid": [1]}]}"#);
-    assert_has(&e, &["$.components[0].grid", "unknown field"]);
+    assert_has(
+        &e,
+        &[
+            "$.components[0].grid",
+            "[unknown_field]",
+            "one of the fields",
+        ],
+    );
     let e = parse(r#"{"components": [{"name": "w", "kind": "canard"}]}"#);
-    assert_has(&e, &["$.components[0].kind"]);
+    assert_has(
+        &e,
+        &["$.components[0].kind", "[unknown_variant]", "\"wing\""],
+    );
+    let e = parse(r#"{"components": [{"name": "w", "kind": "wing", "grids": [[1, "x"]]}]}"#);
+    assert_has(&e, &["$.components[0].grids[0]", "[wrong_type]"]);
+    let e = parse(r#"{"components": [], "sections": {"3": {"torsional_inertia": true}}}"#);
+    assert_has(
+        &e,
+        &["$.sections.3.torsional_inertia", "[wrong_type]", "a number"],
+    );
+    // The schema's words, never serde's.
+    for text in [
+        r#"{"components": [{"name": "w", "kind": "canard"}]}"#,
+        r#"{"components": [{"name": "w", "kind": "wing", "grids": [[1, "x"]]}]}"#,
+        r#"{"components": [], "sections": {"3": {"torsional_inertia": true}}}"#,
+        r#"{"components": [], "controls": {"A": 1}}"#,
+    ] {
+        let e = parse(text);
+        for serde_words in [
+            "expected f64",
+            "expected i64",
+            "untagged enum",
+            "unknown variant",
+        ] {
+            assert!(!e.contains(serde_words), "{e}");
+        }
+    }
     let fails = |map: &str| refused(&d, Some(map));
     let e = fails(
         r#"{"components": [{"name": "w", "kind": "wing", "grids": [[1, 3]]}, {"name": "p", "kind": "engine", "grids": [3, 4]}]}"#,

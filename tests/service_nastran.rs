@@ -179,6 +179,78 @@ fn bad_decks_answer_422_with_file_line_and_card() {
         ("invalid_document", "$.components.components[0].kind")
     );
 
+    // The upload and its mapping are read as the other documents are (issue 16): one issue
+    // with the JSON path, what the schema expects and what the body has, in the project's words.
+    let issue_of = |upload: &Value| -> (String, Value) {
+        let (status, v) = api.post("/v1/models", upload);
+        assert_eq!(status, 422, "{v}");
+        let text = v.to_string();
+        for serde_words in [
+            "expected f64",
+            "expected usize",
+            "expected i64",
+            "untagged enum",
+            "unknown variant",
+            "invalid type",
+            "did not match any variant",
+        ] {
+            assert!(
+                !text.contains(serde_words),
+                "serde's wording {serde_words:?} in {text}"
+            );
+        }
+        (
+            v["error"]["code"].as_str().unwrap_or_default().to_string(),
+            v["error"]["issues"][0].clone(),
+        )
+    };
+    for (what, edit, path, issue) in [
+        (
+            "kind",
+            json!({"components": {"components": [{"name": "w", "kind": "zeppelin"}]}}),
+            "$.components.components[0].kind",
+            "unknown_variant",
+        ),
+        (
+            "grids",
+            json!({"components": {"components": [{"name": "w", "kind": "wing", "grids": ["a"]}]}}),
+            "$.components.components[0].grids[0]",
+            "wrong_type",
+        ),
+        (
+            "cg_offset",
+            json!({"components": {"components": [], "sections": {"3": {"cg_offset": "aft"}}}}),
+            "$.components.sections.3.cg_offset",
+            "wrong_type",
+        ),
+        ("split", json!({"split": "two"}), "$.split", "wrong_type"),
+        (
+            "files",
+            json!({"files": {"a.bdf": 7}}),
+            "$.files.a.bdf",
+            "wrong_type",
+        ),
+        (
+            "format",
+            json!({"format": "abaqus"}),
+            "$.format",
+            "unknown_variant",
+        ),
+    ] {
+        let mut u = dc3_upload();
+        for (k, v) in edit.as_object().expect("object") {
+            u[k] = v.clone();
+        }
+        let (code, found) = issue_of(&u);
+        assert_eq!(code, "invalid_document", "{what}: {found}");
+        assert_eq!(found["path"], path, "{what}: {found}");
+        assert_eq!(found["code"], issue, "{what}: {found}");
+        assert!(
+            !found["expected"].as_str().unwrap_or_default().is_empty(),
+            "{what}: {found}"
+        );
+    }
+
     // An unknown field of the upload; a split out of range.
     let mut u = dc3_upload();
     u["colour"] = json!("red");

@@ -13,7 +13,7 @@ use super::error::{ApiError, ApiResult};
 use super::extract::{Caller, JsonText, QueryParams};
 use super::nastran_upload::{NastranUpload, import_upload};
 use crate::jobs::{SubmissionError, prepare_upload, validate_upload};
-use crate::model::{StickModel, from_value, json_path, parse_json};
+use crate::model::{StickModel, from_value, parse_json};
 use crate::store::{ModelRow, Page};
 
 /// Paging of a listing: `?limit=&offset=`.
@@ -58,15 +58,8 @@ async fn uploaded(bytes: Vec<u8>) -> ApiResult<(StickModel, Vec<String>)> {
     if value.get("format").is_none() {
         return Ok((from_value(&value).map_err(document)?, Vec::new()));
     }
-    let upload: NastranUpload = serde_path_to_error::deserialize(value).map_err(|e| {
-        let path = json_path(e.path());
-        ApiError::new(
-            StatusCode::UNPROCESSABLE_ENTITY,
-            "invalid_document",
-            format!("{path}: {}", e.into_inner()),
-        )
-        .at(path)
-    })?;
+    // The same reading as a stick-model document: JSON paths, the schema's words.
+    let upload: NastranUpload = from_value(&value).map_err(document)?;
     blocking(move || import_upload(upload)).await?
 }
 

@@ -7,6 +7,7 @@
 use std::collections::BTreeMap;
 
 use axum::http::StatusCode;
+use schemars::JsonSchema;
 use serde::Deserialize;
 
 use super::error::ApiError;
@@ -19,14 +20,14 @@ use crate::model::nastran::{BulkDeck, NastranError, ReadOptions, read_bulk_files
 const MAX_SPLIT: usize = 64;
 
 /// The only format besides a stick-model document.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, JsonSchema)]
 #[serde(rename_all = "lowercase")]
 pub enum UploadFormat {
     Nastran,
 }
 
 /// Bulk data to import as a stick model.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct NastranUpload {
     pub format: UploadFormat,
@@ -46,6 +47,7 @@ pub struct NastranUpload {
     /// Card names to skip knowingly.
     #[serde(default)]
     pub ignore: Vec<String>,
+    /// Model name (default: the mapping's, else "Nastran import").
     #[serde(default)]
     pub name: Option<String>,
     /// Elements per beam (as `--split`).

@@ -71,6 +71,9 @@ pub(crate) fn unused_fields(
 pub struct Components(u8);
 
 impl Components {
+    /// All six DOFs, `123456`.
+    pub const ALL: Components = Components(0b11_1111);
+
     /// The components at `position`: distinct digits 1–6, at least one.
     pub fn from_field(card: &Card, position: usize) -> Result<Self, NastranError> {
         let expected = "component numbers (distinct digits 1-6)";
@@ -149,6 +152,8 @@ impl Grid {
 /// position of the mass; otherwise it is the offset from the grid in system `cid`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Conm2 {
+    /// The entry it was read from: `CONM2`, or `CONM1` reduced to this rigid-body form.
+    pub card: &'static str,
     pub eid: i64,
     pub g: i64,
     pub cid: i64,
@@ -170,6 +175,7 @@ impl Conm2 {
             *value = card.real_or(9 + k, 0.0)?;
         }
         Ok(Conm2 {
+            card: "CONM2",
             eid: id(card, 1, "an element ID")?,
             g: id(card, 2, "a grid ID")?,
             cid: int_at_least(card, 3, 0, -1, "a coordinate system ID")?,
@@ -196,9 +202,12 @@ pub enum BarOrientation {
     Grid(i64),
 }
 
-/// CBAR: a simple beam between grids `ga` and `gb` (QRG, CBAR).
+/// CBAR: a simple beam between grids `ga` and `gb` (QRG, CBAR); a CBEAM of constant section
+/// is read into the same fields (QRG, CBEAM: the same first 16 fields).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Cbar {
+    /// The entry it was read from: `CBAR` or `CBEAM`.
+    pub card: &'static str,
     pub eid: i64,
     /// Property ID (default: `eid`).
     pub pid: i64,
@@ -222,6 +231,11 @@ impl Cbar {
     /// Reads a CBAR card. A blank orientation (BAROR defaults) is refused: BAROR is not read.
     pub fn from_card(card: &Card, warnings: &mut Vec<Warning>) -> Result<Self, NastranError> {
         unused_fields(card, &[], 16, warnings);
+        Self::read(card, "CBAR")
+    }
+
+    /// The fields CBAR and CBEAM share (1–16), as entry `kind`.
+    pub(crate) fn read(card: &Card, kind: &'static str) -> Result<Self, NastranError> {
         let eid = id(card, 1, "an element ID")?;
         let ga = id(card, 3, "a grid ID")?;
         let gb = id(card, 4, "a grid ID")?;
@@ -254,6 +268,7 @@ impl Cbar {
             return Err(card.field_error(8, format!("one of {}", OFFT.join(", "))));
         }
         Ok(Cbar {
+            card: kind,
             eid,
             pid: int_at_least(card, 2, eid, 1, "a property ID")?,
             ga,
@@ -272,6 +287,8 @@ impl Cbar {
 /// PBAR: properties of a simple beam (QRG, PBAR).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Pbar {
+    /// The entry it was read from: `PBAR`, or `PBARL`/`PBEAM` reduced to these fields.
+    pub card: &'static str,
     pub pid: i64,
     pub mid: i64,
     /// Area, area moments I1 (plane 1), I2 (plane 2), torsion constant J, mass per length NSM.
@@ -286,6 +303,11 @@ pub struct Pbar {
     pub k1: Option<f64>,
     pub k2: Option<f64>,
     pub i12: f64,
+    /// Nonstructural mass moment of inertia per length about the beam axis (PBEAM NSI).
+    pub nsi: f64,
+    /// Angle [rad] about element x from element y (towards v) to the section's principal
+    /// axis 1, for a PBARL section whose written axes are not principal (L).
+    pub principal_angle: f64,
     pub origin: SourceLine,
 }
 
@@ -301,6 +323,7 @@ impl Pbar {
             ];
         }
         Ok(Pbar {
+            card: "PBAR",
             pid: id(card, 1, "a property ID")?,
             mid: id(card, 2, "a material ID")?,
             a: card.real_or(3, 0.0)?,
@@ -312,6 +335,8 @@ impl Pbar {
             k1: card.real_or_blank(17)?,
             k2: card.real_or_blank(18)?,
             i12: card.real_or(19, 0.0)?,
+            nsi: 0.0,
+            principal_angle: 0.0,
             origin: card.origin.clone(),
         })
     }
@@ -380,6 +405,8 @@ impl Mat1 {
 /// RBE2: grids `gm` rigidly tied to the independent grid `gn` in components `cm` (QRG, RBE2).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Rbe2 {
+    /// The entry it was read from: `RBE2`, or an `RBAR` that is this rigid link.
+    pub card: &'static str,
     pub eid: i64,
     pub gn: i64,
     pub cm: Components,
@@ -417,6 +444,7 @@ impl Rbe2 {
             return Err(card.card_error(format!("independent grid GN = {gn} is also dependent")));
         }
         Ok(Rbe2 {
+            card: "RBE2",
             eid: id(card, 1, "an element ID")?,
             gn,
             cm: Components::from_field(card, 3)?,

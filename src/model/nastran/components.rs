@@ -185,9 +185,9 @@ fn infer(model: &StructuralModel, nodes: &BTreeSet<i64>) -> Result<Vec<Planned>,
         if !beam.contains(&m.g) && !tied.contains(&m.g) {
             return Err(ImportError::Nastran(super::NastranError::Card {
                 at: m.origin.clone(),
-                card: format!("CONM2 {}", m.eid),
+                card: format!("{} {}", m.card, m.eid),
                 message: format!(
-                    "its GRID {} is connected to nothing (no CBAR or RBE2 uses it)",
+                    "its GRID {} is connected to nothing (no CBAR, CBEAM, RBE2 or RBAR uses it)",
                     m.g
                 ),
             }));

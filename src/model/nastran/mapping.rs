@@ -6,13 +6,14 @@
 
 use std::collections::BTreeMap;
 
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 use super::stick::ImportError;
 use crate::model::{Airfoil, ComponentKind, ThinWalledBox};
 
 /// The mapping document: which grids (and CAERO1 panels) form which named component.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ComponentMap {
     /// Model name (the CLI's `--name` wins).
@@ -36,7 +37,7 @@ pub struct ComponentMap {
 }
 
 /// One component of the mapping document.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct MappedComponent {
     pub name: String,
@@ -69,7 +70,7 @@ pub struct MappedComponent {
 }
 
 /// A lifting surface as a chain of CAERO1 panels from root to tip.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct MappedSurface {
     pub name: String,
@@ -83,7 +84,7 @@ pub struct MappedSurface {
 }
 
 /// What a CAERO1 edge does not say about a station.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct MappedStation {
     #[serde(default)]
@@ -94,7 +95,7 @@ pub struct MappedStation {
 }
 
 /// Section data without a PBAR/MAT1 field.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SectionExtras {
     /// Chordwise offset of the section CG from the beam axis [m] (the stick model's).
@@ -119,7 +120,7 @@ impl SectionExtras {
 }
 
 /// An ID or an inclusive range of IDs.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(untagged)]
 pub enum IdItem {
     One(i64),
@@ -181,10 +182,14 @@ impl IdItem {
 impl ComponentMap {
     /// Parses a mapping document, naming the JSON path of any malformed or unknown field.
     pub fn from_json_str(text: &str) -> Result<ComponentMap, ImportError> {
-        let de = &mut serde_json::Deserializer::from_str(text);
-        serde_path_to_error::deserialize(de).map_err(|e| ImportError::Mapping {
-            path: crate::model::json_path(e.path()),
-            message: e.inner().to_string(),
+        crate::model::read_document::<ComponentMap>(text.as_bytes()).map_err(|issue| {
+            ImportError::Mapping {
+                path: issue.path.clone(),
+                message: format!(
+                    "expected {}, found {} [{}]",
+                    issue.expected, issue.found, issue.code
+                ),
+            }
         })
     }
 

@@ -33,7 +33,7 @@ impl StructuralModel {
     pub fn place_conm2(&self, m: &Conm2) -> Result<PlacedMass, NastranError> {
         let error = |message: String| NastranError::Card {
             at: m.origin.clone(),
-            card: format!("CONM2 {}", m.eid),
+            card: format!("{} {}", m.card, m.eid),
             message,
         };
         if m.cid == -1 {

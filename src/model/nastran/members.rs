@@ -7,7 +7,7 @@ use nalgebra::Matrix3;
 
 use super::aero_cards::id_list;
 use super::card::Card;
-use super::cards::{BarOrientation, Cbar, Components, Conm2};
+use super::cards::{Cbar, Components, Conm2};
 use super::coord::sub;
 use super::deck::BulkDeck;
 use super::error::{NastranError, Warning};
@@ -36,9 +36,9 @@ fn card_error(at: &super::SourceLine, card: String, message: String) -> NastranE
     }
 }
 
-/// The stick-model section of a CBAR: EA, GJ, EI1 (plane 1: element x–y, y towards v, as in
-/// the stick model), EI2, shear K·G·A if given, structural mass ρA and NSM (QRG, PBAR), with
-/// the mapping's CG offset, torsional inertia and box for its PBAR.
+/// The stick-model section of a CBAR or CBEAM: EA, GJ, EI1 (plane 1: element x–y, y towards
+/// v, as in the stick model), EI2, shear K·G·A if given, structural mass ρA, NSM and NSI (QRG,
+/// PBAR, PBARL, PBEAM), with the mapping's CG offset, torsional inertia and box for its PID.
 pub(crate) fn section(
     bar: &Cbar,
     model: &StructuralModel,
@@ -46,23 +46,20 @@ pub(crate) fn section(
     extras: Option<&SectionExtras>,
     warnings: &mut Vec<Warning>,
 ) -> Result<Section, NastranError> {
-    let bar_card = find_card(deck, "CBAR", bar.eid);
+    let bar_card = find_card(deck, bar.card, bar.eid);
     let refuse = |position: usize, expected: &str| match bar_card {
         Some(c) => c.field_error(position, expected),
-        None => card_error(&bar.origin, format!("CBAR {}", bar.eid), expected.into()),
+        None => card_error(
+            &bar.origin,
+            format!("{} {}", bar.card, bar.eid),
+            expected.into(),
+        ),
     };
     if bar.pa != 0 || bar.pb != 0 {
         let position = if bar.pa != 0 { 9 } else { 10 };
         return Err(refuse(
             position,
             "no pin flags (PA, PB blank): the stick model's beams are continuous at their nodes",
-        ));
-    }
-    if let Some(k) = (0..3).find(|&k| bar.wa[k] != 0.0 || bar.wb[k] != 0.0) {
-        let position = if bar.wa[k] != 0.0 { 11 + k } else { 14 + k };
-        return Err(refuse(
-            position,
-            "no offsets (WA, WB zero): the stick model's beams run from node to node",
         ));
     }
     let label = |name: &str, id: i64| format!("{name} {id}");
@@ -72,21 +69,27 @@ pub(crate) fn section(
     let Some(m) = model.mat1.get(&p.mid) else {
         return Err(card_error(
             &p.origin,
-            label("PBAR", p.pid),
+            label(p.card, p.pid),
             format!("MID {}: no MAT1", p.mid),
         ));
     };
     let (e, g, _) = m.elastic();
-    let pbar_card = find_card(deck, "PBAR", p.pid);
+    let pbar_card = find_card(deck, p.card, p.pid);
     let pbar_error = |position: usize, expected: &str| match pbar_card {
         Some(c) => c.field_error(position, expected),
-        None => card_error(&p.origin, label("PBAR", p.pid), expected.into()),
+        None => card_error(&p.origin, label(p.card, p.pid), expected.into()),
+    };
+    // Field positions of A, I1, I2, J on the card (a PBARL's come from its DIMs).
+    let positions = match p.card {
+        "PBEAM" => [3, 4, 5, 7],
+        "PBARL" => [9; 4],
+        _ => [3, 4, 5, 6],
     };
     for (position, value, what) in [
-        (3, p.a, "area A"),
-        (4, p.i1, "I1"),
-        (5, p.i2, "I2"),
-        (6, p.j, "torsion constant J"),
+        (positions[0], p.a, "area A"),
+        (positions[1], p.i1, "I1"),
+        (positions[2], p.i2, "I2"),
+        (positions[3], p.j, "torsion constant J"),
     ] {
         if value.is_nan() || value <= 0.0 {
             return Err(pbar_error(
@@ -123,32 +126,10 @@ pub(crate) fn section(
         structural_mass: m.rho * p.a,
         nonstructural_mass: p.nsm,
         cg_offset: extras.cg_offset,
-        torsional_inertia: extras.torsional_inertia,
+        torsional_inertia: extras.torsional_inertia + p.nsi,
         thin_walled_box: extras.thin_walled_box,
         ..Section::stiffness(e * p.a, g * p.j, e * p.i1, e * p.i2)
     })
-}
-
-/// The orientation vector v of a CBAR in basic: X1–X3 in the displacement system of GA, or
-/// from GA towards G0.
-pub(crate) fn orientation(bar: &Cbar, model: &StructuralModel) -> Result<[f64; 3], NastranError> {
-    match bar.orientation {
-        BarOrientation::Vector(v) => {
-            let cd = model.grids.get(&bar.ga).map_or(0, |g| g.cd);
-            let frame = model.frame(cd).ok_or_else(|| {
-                card_error(
-                    &bar.origin,
-                    format!("CBAR {}", bar.eid),
-                    format!("CD {cd} of GA is unresolved"),
-                )
-            })?;
-            Ok(frame.vector_to_basic(v))
-        }
-        BarOrientation::Grid(g0) => {
-            let at = |g: i64| model.grid_position(g).unwrap_or_default();
-            Ok(sub(at(g0), at(bar.ga)))
-        }
-    }
 }
 
 /// A CONM2 as a lumped mass at its grid, offset and inertia in basic (`place_conm2`), and the
@@ -160,7 +141,7 @@ pub(crate) fn lumped_mass(
     warnings: &mut Vec<Warning>,
 ) -> Result<Option<LumpedMass>, NastranError> {
     let placed = model.place_conm2(m)?;
-    let label = format!("CONM2 {}", m.eid);
+    let label = format!("{} {}", m.card, m.eid);
     let empty = placed.inertia.iter().flatten().all(|x| *x == 0.0);
     if placed.mass == 0.0 && empty {
         warnings.push(Warning {
@@ -305,8 +286,8 @@ pub(crate) fn clamped(
     Ok(out)
 }
 
-/// The dependent grids of every RBE2 with the RBE2 that makes them dependent; a grid dependent
-/// twice or CM other than 123456 is refused.
+/// The dependent grids of every RBE2 (and RBAR) with the element that makes them dependent;
+/// a grid dependent twice or CM other than 123456 is refused.
 pub(crate) fn rigid_links(
     deck: &BulkDeck,
     model: &StructuralModel,
@@ -316,17 +297,21 @@ pub(crate) fn rigid_links(
     for r in model.rbe2.values() {
         if r.cm.to_string() != "123456" {
             let expected = "CM = 123456 (the stick model's connections are rigid in all six DOFs)";
-            return Err(match find_card(deck, "RBE2", r.eid) {
+            return Err(match find_card(deck, r.card, r.eid) {
                 Some(c) => c.field_error(3, expected),
-                None => card_error(&r.origin, format!("RBE2 {}", r.eid), expected.into()),
+                None => card_error(&r.origin, format!("{} {}", r.card, r.eid), expected.into()),
             });
         }
         for &gm in &r.gm {
             if let Some(first) = dependent.insert(gm, r.eid) {
+                let first = &model.rbe2[&first];
                 return Err(card_error(
                     &r.origin,
-                    format!("RBE2 {}", r.eid),
-                    format!("GRID {gm} is already dependent in RBE2 {first}"),
+                    format!("{} {}", r.card, r.eid),
+                    format!(
+                        "GRID {gm} is already dependent in {} {}",
+                        first.card, first.eid
+                    ),
                 ));
             }
             out.push((r.eid, r.gn, gm));

@@ -1,5 +1,6 @@
-//! The typed structural model of a deck: GRID, CORD1R/CORD2R, CONM2, CBAR, PBAR, MAT1, RBE2 by
-//! ID, with IDs checked for uniqueness and references checked to exist (QRG ID rules).
+//! The typed structural model of a deck: GRID, CORD1R/CORD2R, CONM2 (and CONM1), CBAR (and
+//! CBEAM), PBAR (and PBARL, PBEAM), MAT1, RBE2 (and RBAR) by ID, with IDs checked for
+//! uniqueness and references checked to exist (QRG ID rules).
 
 use std::collections::BTreeMap;
 
@@ -19,15 +20,15 @@ pub struct StructuralModel {
     pub grids: BTreeMap<i64, Grid>,
     /// CORD2R and CORD1R by CID (one ID space for all coordinate systems).
     pub coords: BTreeMap<i64, CoordDef>,
-    /// CONM2 by EID (CONM2, CBAR and RBE2 share the element ID space).
+    /// CONM2 and CONM1 (as its rigid body) by EID (all elements share one ID space).
     pub conm2: BTreeMap<i64, Conm2>,
-    /// CBAR by EID.
+    /// CBAR and CBEAM by EID.
     pub cbar: BTreeMap<i64, Cbar>,
-    /// PBAR by PID.
+    /// PBAR, PBARL and PBEAM (as the PBAR each stands for) by PID (one ID space).
     pub pbar: BTreeMap<i64, Pbar>,
     /// MAT1 by MID.
     pub mat1: BTreeMap<i64, Mat1>,
-    /// RBE2 by EID.
+    /// RBE2 and RBAR (as its one-grid RBE2) by EID.
     pub rbe2: BTreeMap<i64, Rbe2>,
     /// How many cards of each other name the deck holds (not read by this layer).
     pub untyped: BTreeMap<String, usize>,
@@ -100,20 +101,36 @@ impl StructuralModel {
                         )?;
                     }
                 }
-                "CONM2" => {
-                    let e = Conm2::from_card(card, w)?;
+                "CONM2" | "CONM1" => {
+                    let e = if card.name == "CONM2" {
+                        Conm2::from_card(card, w)?
+                    } else {
+                        Conm2::from_conm1(card, w)?
+                    };
                     insert_unique(&mut m.conm2, &mut element_ids, e.eid, e, card)?;
                 }
-                "CBAR" => {
-                    let e = Cbar::from_card(card, w)?;
+                "CBAR" | "CBEAM" => {
+                    let e = if card.name == "CBAR" {
+                        Cbar::from_card(card, w)?
+                    } else {
+                        Cbar::from_cbeam(card, w)?
+                    };
                     insert_unique(&mut m.cbar, &mut element_ids, e.eid, e, card)?;
                 }
-                "RBE2" => {
-                    let e = Rbe2::from_card(card, w)?;
+                "RBE2" | "RBAR" => {
+                    let e = if card.name == "RBE2" {
+                        Rbe2::from_card(card, w)?
+                    } else {
+                        Rbe2::from_rbar(card, w)?
+                    };
                     insert_unique(&mut m.rbe2, &mut element_ids, e.eid, e, card)?;
                 }
-                "PBAR" => {
-                    let p = Pbar::from_card(card, w)?;
+                "PBAR" | "PBARL" | "PBEAM" => {
+                    let p = match card.name.as_str() {
+                        "PBAR" => Pbar::from_card(card, w)?,
+                        "PBARL" => Pbar::from_pbarl(card, w)?,
+                        _ => Pbar::from_pbeam(card, w)?,
+                    };
                     insert_unique(&mut m.pbar, &mut pbar_ids, p.pid, p, card)?;
                 }
                 "MAT1" => {
@@ -187,30 +204,44 @@ impl StructuralModel {
             system(&g.origin, format!("GRID {}", g.id), "CD", g.cd)?;
         }
         for e in self.conm2.values() {
-            let label = || format!("CONM2 {}", e.eid);
+            let label = || format!("{} {}", e.card, e.eid);
             grid(&e.origin, label(), "G", e.g)?;
             system(&e.origin, label(), "CID", e.cid)?;
         }
         for e in self.cbar.values() {
-            let label = || format!("CBAR {}", e.eid);
+            let label = || format!("{} {}", e.card, e.eid);
             grid(&e.origin, label(), "GA", e.ga)?;
             grid(&e.origin, label(), "GB", e.gb)?;
             if let BarOrientation::Grid(g0) = e.orientation {
                 grid(&e.origin, label(), "G0", g0)?;
             }
-            if !self.pbar.contains_key(&e.pid) {
-                let m = format!("PID {}: no PBAR with this ID", e.pid);
-                return Err(card_error(&e.origin, label(), m));
+            // A CBAR takes a PBAR or PBARL, a CBEAM a PBEAM (QRG, CBAR and CBEAM field PID).
+            let kinds: &[&str] = if e.card == "CBEAM" {
+                &["PBEAM"]
+            } else {
+                &["PBAR", "PBARL"]
+            };
+            match self.pbar.get(&e.pid) {
+                Some(p) if kinds.contains(&p.card) => {}
+                found => {
+                    let m = format!(
+                        "PID {}: no {} with this ID{}",
+                        e.pid,
+                        kinds.join(" or "),
+                        found.map_or(String::new(), |p| format!(" (it is a {})", p.card))
+                    );
+                    return Err(card_error(&e.origin, label(), m));
+                }
             }
         }
         for p in self.pbar.values() {
             if !self.mat1.contains_key(&p.mid) {
                 let m = format!("MID {}: no MAT1 with this ID", p.mid);
-                return Err(card_error(&p.origin, format!("PBAR {}", p.pid), m));
+                return Err(card_error(&p.origin, format!("{} {}", p.card, p.pid), m));
             }
         }
         for e in self.rbe2.values() {
-            let label = || format!("RBE2 {}", e.eid);
+            let label = || format!("{} {}", e.card, e.eid);
             grid(&e.origin, label(), "GN", e.gn)?;
             for g in &e.gm {
                 grid(&e.origin, label(), "GM", *g)?;

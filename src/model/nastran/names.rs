@@ -46,24 +46,27 @@ impl<'a> Names<'a> {
             if let Some(e) = c.elements.keys().find(|e| !cbar_in(e)) {
                 return Err(mapping(
                     format!("{base}.elements.{e}"),
-                    format!("the ID of a CBAR of component \"{}\"", c.name),
+                    format!("the ID of a CBAR or CBEAM of component \"{}\"", c.name),
                 ));
             }
             let conm2_in = |e: &i64| model.conm2.get(e).is_some_and(|m| grids.contains(&m.g));
             if let Some(e) = c.masses.keys().find(|e| !conm2_in(e)) {
                 return Err(mapping(
                     format!("{base}.masses.{e}"),
-                    format!("the ID of a CONM2 of component \"{}\"", c.name),
+                    format!("the ID of a CONM2 or CONM1 of component \"{}\"", c.name),
                 ));
             }
         }
         if let Some(p) = m.sections.keys().find(|p| !model.pbar.contains_key(p)) {
-            return Err(mapping(format!("$.sections.{p}"), "the ID of a PBAR"));
+            return Err(mapping(
+                format!("$.sections.{p}"),
+                "the ID of a PBAR, PBARL or PBEAM",
+            ));
         }
         for eid in m.connections.keys() {
             let path = format!("$.connections.{eid}");
             match model.rbe2.get(eid) {
-                None => return Err(mapping(path, "the ID of an RBE2")),
+                None => return Err(mapping(path, "the ID of an RBE2 or RBAR")),
                 Some(r) if r.gm.len() != 1 => {
                     return Err(mapping(
                         path,
@@ -105,11 +108,11 @@ impl<'a> Names<'a> {
             .unwrap_or_else(|| eid.to_string())
     }
 
-    /// The name of the connection RBE2 `eid` makes of dependent grid `gm`.
-    pub fn connection(&self, eid: i64, gm: i64) -> String {
+    /// The name of the connection RBE2 (or RBAR, `card`) `eid` makes of dependent grid `gm`.
+    pub fn connection(&self, card: &str, eid: i64, gm: i64) -> String {
         self.map
             .and_then(|m| m.connections.get(&eid).cloned())
-            .unwrap_or_else(|| format!("rbe2_{eid}_{gm}"))
+            .unwrap_or_else(|| format!("{}_{eid}_{gm}", card.to_lowercase()))
     }
 
     /// Renames the stations the mapping names (MONPNT1 names compared in any case); a mapped

@@ -1,17 +1,19 @@
-//! A Nastran deck as a `flexloads/stick-model/1` document: GRID → nodes, CBAR → beams, CONM2 →
-//! lumped masses, RBE2 → rigid connections, SPC → clamps, CAERO1/AESURF → lifting surfaces,
-//! MONPNT1 → monitoring stations. Every card is converted, refused, or reported as unused.
+//! A Nastran deck as a `flexloads/stick-model/1` document: GRID → nodes, CBAR/CBEAM → beams
+//! (an offset end → a node rigidly linked to its grid), CONM2/CONM1 → lumped masses,
+//! RBE2/RBAR → rigid connections, SPC → clamps, CAERO1/AESURF → lifting surfaces, MONPNT1 →
+//! monitoring stations. Every card is converted, refused, or reported as unused.
 
 use std::collections::{BTreeMap, BTreeSet};
 
 use super::aero::{Carrier, lifting_surfaces};
 use super::aero_cards::read_aero;
+use super::bar_ends::{bar_ends, orientation};
 pub use super::components::ComponentMap;
 use super::components::plan;
 use super::deck::BulkDeck;
 use super::error::{NastranError, Warning};
 use super::mapped_surfaces::mapped_surfaces;
-use super::members::{clamped, lumped_mass, orientation, rigid_links, section};
+use super::members::{clamped, lumped_mass, rigid_links, section};
 use super::model::StructuralModel;
 use super::monitoring::{Beam, stations};
 use super::names::Names;
@@ -21,9 +23,10 @@ use crate::model::{
 };
 
 /// Cards the conversion reads.
-const CONVERTED: [&str; 18] = [
-    "GRID", "CORD2R", "CORD1R", "CBAR", "PBAR", "MAT1", "CONM2", "RBE2", "SPC", "SPC1", "CAERO1",
-    "PAERO1", "AEFACT", "AESURF", "AELIST", "MONPNT1", "AECOMP", "SET1",
+const CONVERTED: [&str; 23] = [
+    "GRID", "CORD2R", "CORD1R", "CBAR", "CBEAM", "PBAR", "PBARL", "PBEAM", "MAT1", "CONM2",
+    "CONM1", "RBE2", "RBAR", "SPC", "SPC1", "CAERO1", "PAERO1", "AEFACT", "AESURF", "AELIST",
+    "MONPNT1", "AECOMP", "SET1",
 ];
 
 const SPLINES: &str = "splines are not imported: each strip follows the beam of its component";
@@ -147,12 +150,13 @@ pub fn import_stick_model(
         })
         .collect();
     let mut beams = Vec::new();
+    let mut offset_links = Vec::new();
     for bar in model.cbar.values() {
         let (a, b) = (owner[&bar.ga], owner[&bar.gb]);
         if a != b {
             return Err(NastranError::Card {
                 at: bar.origin.clone(),
-                card: format!("CBAR {}", bar.eid),
+                card: format!("{} {}", bar.card, bar.eid),
                 message: format!(
                     "it joins GRID {} of component \"{}\" and GRID {} of \"{}\"; a beam lies in \
                      one component (components meet at RBE2s)",
@@ -163,10 +167,34 @@ pub fn import_stick_model(
         }
         let extras = map.and_then(|m| m.sections.get(&bar.pid));
         let id = names.element(a, bar.eid);
+        let ends = bar_ends(bar, &model, deck)?;
+        let mut nodes = [names.node(a, bar.ga), names.node(a, bar.gb)];
+        for (k, grid_node) in nodes.iter_mut().enumerate() {
+            if ends.offsets[k].is_some() {
+                let end = format!("{grid_node}@{id}");
+                components[a].nodes.push(Node {
+                    id: end.clone(),
+                    position: ends.end(k),
+                });
+                offset_links.push(Connection {
+                    name: format!("{id}_offset_{}", ["a", "b"][k]),
+                    kind: ConnectionKind::Rigid,
+                    master: NodeRef {
+                        component: planned[a].name.clone(),
+                        node: grid_node.clone(),
+                    },
+                    slave: NodeRef {
+                        component: planned[a].name.clone(),
+                        node: end.clone(),
+                    },
+                });
+                *grid_node = end;
+            }
+        }
         components[a].elements.push(BeamElement {
             id: id.clone(),
-            nodes: [names.node(a, bar.ga), names.node(a, bar.gb)],
-            orientation: orientation(bar, &model)?,
+            nodes,
+            orientation: orientation(bar, &ends, &model, deck)?,
             section: section(bar, &model, deck, extras, &mut warnings)?,
         });
         beams.push(Beam {
@@ -190,11 +218,12 @@ pub fn import_stick_model(
     let connections = links
         .iter()
         .map(|&(eid, gn, gm)| Connection {
-            name: names.connection(eid, gm),
+            name: names.connection(model.rbe2[&eid].card, eid, gm),
             kind: ConnectionKind::Rigid,
             master: node_ref(gn),
             slave: node_ref(gm),
         })
+        .chain(offset_links)
         .collect();
     let cards = read_aero(deck, &model)?;
     let component_names: Vec<String> = planned.iter().map(|p| p.name.clone()).collect();
@@ -309,7 +338,8 @@ fn unused_grids(model: &StructuralModel, nodes: &BTreeSet<i64>, warnings: &mut V
             at: g.origin.clone(),
             card: format!("GRID {}", g.id),
             message: format!(
-                "{} grid(s) used by no CBAR, CONM2, RBE2 or SPC are not imported",
+                "{} grid(s) used by no CBAR, CBEAM, CONM2, CONM1, RBE2, RBAR or SPC are not \
+                 imported",
                 unused.len()
             ),
         });
