@@ -10,7 +10,6 @@ use flexloads::model::{StickModel, ValidatedModel};
 use proptest::prelude::*;
 use serde_json::Value;
 
-const E: f64 = 7.0e10;
 const G: f64 = 2.7e10;
 
 fn import(text: &str, name: &str) -> Result<StickModel, String> {

@@ -23,7 +23,14 @@ pub fn schema_at<'a>(root: &'a Value, instance: &Value, steps: &[Step]) -> Optio
             Step::Key(k) => schema
                 .get("properties")
                 .and_then(|p| p.get(k))
-                .or_else(|| schema.get("additionalProperties").filter(|a| a.is_object())),
+                .or_else(|| schema.get("additionalProperties").filter(|a| a.is_object()))
+                // A map with integer keys (schemars: one pattern for the keys).
+                .or_else(|| {
+                    schema
+                        .get("patternProperties")
+                        .and_then(Value::as_object)
+                        .and_then(|p| p.values().next())
+                }),
             Step::Index(i) => schema
                 .get("prefixItems")
                 .and_then(|p| p.get(*i))
