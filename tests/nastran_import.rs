@@ -165,7 +165,10 @@ fn pin_flags_and_offsets_are_refused_with_file_line_and_card() {
     // system (OFFT …O) they are refused.
     let offset = cantilever("0.,0.,1.,GOG,+\n+,,,0.,0.,0.1", "", "");
     let e = refused(&offset, None);
-    assert_has(&e, &["cantilever.bdf:4", "CBAR 11", "offsets", "element system"]);
+    assert_has(
+        &e,
+        &["cantilever.bdf:4", "CBAR 11", "offsets", "element system"],
+    );
     let rbe2 = cantilever("0.,0.,1.", "", "GRID,4,,1.,4.,0.\nRBE2,50,3,123,4\n");
     let e = refused(&rbe2, None);
     assert_has(&e, &["cantilever.bdf:11", "RBE2 50", "123456"]);

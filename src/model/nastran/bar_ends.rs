@@ -96,7 +96,7 @@ pub(crate) fn orientation(
     let ex = scale(axis, 1.0 / norm(axis));
     let vy = sub(v, scale(ex, dot(v, ex)));
     let length = norm(vy);
-    if !(length > 1e-9 * norm(v)) {
+    if length.is_nan() || length <= 1e-9 * norm(v) {
         return Err(error(
             bar,
             deck,

@@ -11,7 +11,12 @@ use super::error::{NastranError, Warning};
 /// values.
 const RIGID_FORM: f64 = 1e-9;
 
+/// Mass, CG offset (from the grid) and inertia tensor about the CG of a rigid body.
+pub type RigidBody = (f64, [f64; 3], [[f64; 3]; 3]);
+
 /// The symmetric 6×6 matrix of the lower triangle M11, M21, M22, M31, … M66 (row by row).
+// Index loops: the entries are named by their row and column, as on the card.
+#[allow(clippy::needless_range_loop)]
 fn matrix(lower: &[f64; 21]) -> [[f64; 6]; 6] {
     let mut m = [[0.0; 6]; 6];
     let mut k = 0;
@@ -27,11 +32,12 @@ fn matrix(lower: &[f64; 21]) -> [[f64; 6]; 6] {
 
 /// Mass, CG offset and inertia about the CG of a rigid body whose 6×6 mass matrix is `m`, or
 /// why `m` is no such matrix.
-pub fn rigid_body(m: &[[f64; 6]; 6]) -> Result<(f64, [f64; 3], [[f64; 3]; 3]), String> {
+#[allow(clippy::needless_range_loop)]
+pub fn rigid_body(m: &[[f64; 6]; 6]) -> Result<RigidBody, String> {
     let mass = (m[0][0] + m[1][1] + m[2][2]) / 3.0;
     let scale = m.iter().flatten().fold(0.0_f64, |acc, x| acc.max(x.abs()));
     let tol = RIGID_FORM * scale;
-    if !(mass > 0.0) {
+    if mass.is_nan() || mass <= 0.0 {
         return Err(format!(
             "M11 + M22 + M33 = {}: no positive mass",
             3.0 * mass

@@ -190,12 +190,10 @@ impl Pbar {
         unused_fields(card, &[5, 6, 7, 8], 8, warnings);
         let pid = id(card, 1, "a property ID")?;
         let mid = id(card, 2, "a material ID")?;
-        if let Some(group) = card.string_or_blank(3)? {
-            if group != "MSCBML0" {
-                return Err(
-                    card.field_error(3, "GROUP MSCBML0 (the standard beam library) or blank")
-                );
-            }
+        if let Some(group) = card.string_or_blank(3)?
+            && group != "MSCBML0"
+        {
+            return Err(card.field_error(3, "GROUP MSCBML0 (the standard beam library) or blank"));
         }
         let shape = card.string(4)?;
         let Some(&(shape, n)) = SHAPES.iter().find(|s| s.0 == shape) else {
