@@ -161,9 +161,14 @@ fn pin_flags_and_offsets_are_refused_with_file_line_and_card() {
     let pinned = cantilever("0.,0.,1.,,+\n+,,456", "", "");
     let e = refused(&pinned, None);
     assert_has(&e, &["cantilever.bdf:5", "CBAR 11", "pin flags"]);
-    let offset = cantilever("0.,0.,1.,,+\n+,,,0.,0.,0.1", "", "");
+    // Offsets in the grids' systems are rigid arms (tests/nastran_cards.rs); in the element
+    // system (OFFT …O) they are refused.
+    let offset = cantilever("0.,0.,1.,GOG,+\n+,,,0.,0.,0.1", "", "");
     let e = refused(&offset, None);
-    assert_has(&e, &["cantilever.bdf:5", "CBAR 11", "offsets"]);
+    assert_has(
+        &e,
+        &["cantilever.bdf:4", "CBAR 11", "offsets", "element system"],
+    );
     let rbe2 = cantilever("0.,0.,1.", "", "GRID,4,,1.,4.,0.\nRBE2,50,3,123,4\n");
     let e = refused(&rbe2, None);
     assert_has(&e, &["cantilever.bdf:11", "RBE2 50", "123456"]);
@@ -280,9 +285,43 @@ fn mapping_errors_name_their_json_path() {
         Err(e) => e.to_string(),
     };
     let e = parse(r#"{"components": [{"name": "w", "kind": "wing", "grid": [1]}]}"#);
-    assert_has(&e, &["$.components[0].grid", "unknown field"]);
+    assert_has(
+        &e,
+        &[
+            "$.components[0].grid",
+            "[unknown_field]",
+            "one of the fields",
+        ],
+    );
     let e = parse(r#"{"components": [{"name": "w", "kind": "canard"}]}"#);
-    assert_has(&e, &["$.components[0].kind"]);
+    assert_has(
+        &e,
+        &["$.components[0].kind", "[unknown_variant]", "\"wing\""],
+    );
+    let e = parse(r#"{"components": [{"name": "w", "kind": "wing", "grids": [[1, "x"]]}]}"#);
+    assert_has(&e, &["$.components[0].grids[0]", "[wrong_type]"]);
+    let e = parse(r#"{"components": [], "sections": {"3": {"torsional_inertia": true}}}"#);
+    assert_has(
+        &e,
+        &["$.sections.3.torsional_inertia", "[wrong_type]", "a number"],
+    );
+    // The schema's words, never serde's.
+    for text in [
+        r#"{"components": [{"name": "w", "kind": "canard"}]}"#,
+        r#"{"components": [{"name": "w", "kind": "wing", "grids": [[1, "x"]]}]}"#,
+        r#"{"components": [], "sections": {"3": {"torsional_inertia": true}}}"#,
+        r#"{"components": [], "controls": {"A": 1}}"#,
+    ] {
+        let e = parse(text);
+        for serde_words in [
+            "expected f64",
+            "expected i64",
+            "untagged enum",
+            "unknown variant",
+        ] {
+            assert!(!e.contains(serde_words), "{e}");
+        }
+    }
     let fails = |map: &str| refused(&d, Some(map));
     let e = fails(
         r#"{"components": [{"name": "w", "kind": "wing", "grids": [[1, 3]]}, {"name": "p", "kind": "engine", "grids": [3, 4]}]}"#,
