@@ -511,7 +511,7 @@ fn broken_generic_parameters_are_errors_naming_their_json_path() {
     let zero = json!([{ "kind": "scale_mass", "component": "fuselage", "factor": x() }]);
     let e = plan_error(payload(zero), &model);
     assert!(matches!(e, StudyError::Delta { .. }), "{e}");
-    assert_eq!(e.path(), "$.parameters[0].deltas[0]");
+    assert_eq!(e.path(), "$.parameters[0].deltas[0].factor");
     // A name that cannot name files and axes, no deltas.
     let mut bad_name = payload(mv(json!([x(), 0, 0])));
     bad_name["name"] = json!("../payload");

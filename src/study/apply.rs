@@ -6,6 +6,8 @@ use serde::Serialize;
 
 use super::delta::{DesignDelta, SectionProperty};
 use super::error::DeltaError;
+use super::geometry::{Turn, rotate, scale};
+use super::rigid::make_rigid;
 use super::wing_box::{StiffnessOutcome, apply_wing_stiffness, element_lengths};
 use crate::model::{Component, ComponentKind, Section, StickModel};
 
@@ -34,6 +36,12 @@ pub enum DeltaOutcome {
     SectionScaled { elements: usize },
     /// The lumped mass moved [kg].
     MassMoved { mass: f64 },
+    /// Components turned by a sweep or dihedral change, with the lumped mass they carry [kg].
+    Rotated { components: usize, lumped_mass: f64 },
+    /// Components scaled, and the change of the model's mass [kg].
+    SurfaceScaled { components: usize, mass_change: f64 },
+    /// Rigid links added and each component's master node (none added at `rigid` = 0).
+    MadeRigid { links: usize, masters: Vec<String> },
 }
 
 /// Applies `deltas` to `model` in order. The model is converted to SI first (offsets are in
@@ -203,6 +211,45 @@ fn apply_one(
             Some(*span_range),
             warnings,
         ),
+        DesignDelta::Sweep {
+            components,
+            angle_deg,
+        }
+        | DesignDelta::Dihedral {
+            components,
+            angle_deg,
+        } => {
+            let turn = if matches!(d, DesignDelta::Sweep { .. }) {
+                Turn::Sweep
+            } else {
+                Turn::Dihedral
+            };
+            let selected = resolve(m, delta, components)?;
+            let lumped_mass = rotate(m, delta, &selected, *angle_deg, turn, warnings)?;
+            Ok(DeltaOutcome::Rotated {
+                components: selected.len(),
+                lumped_mass,
+            })
+        }
+        DesignDelta::ScaleSurface {
+            components,
+            factor,
+            section_law,
+        } => {
+            let selected = resolve(m, delta, components)?;
+            let before: f64 = m.components.iter().map(component_mass).sum();
+            scale(m, delta, &selected, *factor, *section_law, warnings)?;
+            let after: f64 = m.components.iter().map(component_mass).sum();
+            Ok(DeltaOutcome::SurfaceScaled {
+                components: selected.len(),
+                mass_change: after - before,
+            })
+        }
+        DesignDelta::MakeRigid { components, rigid } => {
+            let selected = resolve(m, delta, components)?;
+            let (links, masters) = make_rigid(m, delta, &selected, *rigid, warnings)?;
+            Ok(DeltaOutcome::MadeRigid { links, masters })
+        }
     }
 }
 

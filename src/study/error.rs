@@ -55,6 +55,37 @@ pub enum DeltaError {
         requested: f64,
         achieved: f64,
     },
+    /// A component a geometric delta needs to be a lifting surface has none.
+    #[error(
+        "delta {delta}: component \"{name}\" has no lifting surface; {delta_kind} acts on lifting surfaces"
+    )]
+    NotALiftingSurface {
+        delta: usize,
+        /// Index of the name in the delta's `components`.
+        index: usize,
+        name: String,
+        delta_kind: &'static str,
+    },
+    /// A component whose root-to-tip line is not sideways, so it has no right or left side that
+    /// gives the sense of a sweep or dihedral change (e.g. a vertical tail).
+    #[error(
+        "delta {delta}: component \"{name}\" {found}; {delta_kind} needs a surface spanning sideways (root-to-tip line within 60° of the y axis)"
+    )]
+    NotSideways {
+        delta: usize,
+        index: usize,
+        name: String,
+        delta_kind: &'static str,
+        found: String,
+    },
+    /// A component that cannot be made rigid on one master node.
+    #[error("delta {delta}: component \"{name}\" cannot be made rigid: {reason}")]
+    CannotBeRigid {
+        delta: usize,
+        index: usize,
+        name: String,
+        reason: String,
+    },
     /// Applying the delta produced a model that fails validation.
     #[error("delta {delta} makes the model invalid ({} issue(s)); first: {}", .issues.len(), first(.issues))]
     MakesModelInvalid {
@@ -83,13 +114,24 @@ impl DeltaError {
             | DeltaError::InvalidValue { delta, .. }
             | DeltaError::NoEquivalentBox { delta, .. }
             | DeltaError::StiffnessNotReached { delta, .. }
+            | DeltaError::NotALiftingSurface { delta, .. }
+            | DeltaError::NotSideways { delta, .. }
+            | DeltaError::CannotBeRigid { delta, .. }
             | DeltaError::MakesModelInvalid { delta, .. } => Some(*delta),
         }
     }
 
-    /// JSON path of the offending delta inside a document whose delta list is at `list`,
-    /// e.g. `path("$.deltas")` → `$.deltas[2]`.
+    /// JSON path of the offending delta inside a document whose delta list is at `list`, down
+    /// to its field where one is to blame: `path("$.deltas")` → `$.deltas[2]`,
+    /// `$.deltas[2].factor`, `$.deltas[0].components[1]`.
     pub fn path(&self, list: &str) -> Option<String> {
-        self.delta().map(|i| format!("{list}[{i}]"))
+        let field = match self {
+            DeltaError::InvalidValue { field, .. } => format!(".{field}"),
+            DeltaError::NotALiftingSurface { index, .. }
+            | DeltaError::NotSideways { index, .. }
+            | DeltaError::CannotBeRigid { index, .. } => format!(".components[{index}]"),
+            _ => String::new(),
+        };
+        self.delta().map(|i| format!("{list}[{i}]{field}"))
     }
 }

@@ -1,17 +1,19 @@
 //! Sensitivity studies (DESIGN §8): design deltas as data and their application to a stick
 //! model — wing box stiffness (paper Eq. 2–6), component translation, mass scaling and moving,
-//! section scaling — study parameters (Table 1 presets or generic linear maps of the value),
+//! section scaling, sweep, dihedral, surface size, rigid components — study parameters (Table 1 presets or generic linear maps of the value),
 //! the expansion into design points and analyses, and the finite-difference results. No I/O.
 
 mod apply;
 mod definition;
 mod delta;
 mod error;
+mod geometry;
 mod linear;
 mod parameter;
 mod plan;
 mod range;
 mod results;
+mod rigid;
 mod sensitivity;
 mod wing_box;
 
@@ -20,8 +22,9 @@ pub use definition::{
     Cs25Sweep, DEFAULT_ALLOWABLE_ERROR, ExpandedGust, MAX_POINTS_PER_PARAMETER, STEP_TOLERANCE,
     STUDY_SCHEMA, StudyDefinition, StudyError, check_flight_and_options,
 };
-pub use delta::{DeltaTemplate, DesignDelta, SectionProperty};
+pub use delta::{DeltaTemplate, DesignDelta, SectionProperty, SizeExponents, SizeLaw};
 pub use error::DeltaError;
+pub use geometry::{MAX_ANGLE_DEG, MAX_SCALE};
 pub use linear::Linear;
 pub use parameter::{GenericParameter, Parameter, ParameterAxis, UnknownName, check_names, names};
 pub use plan::{

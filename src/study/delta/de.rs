@@ -8,7 +8,7 @@ use std::marker::PhantomData;
 use serde::de::{self, DeserializeSeed, MapAccess, Visitor};
 use serde::{Deserialize, Deserializer};
 
-use super::{DesignDelta, SectionProperty};
+use super::{DesignDelta, SectionProperty, SizeLaw};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -19,6 +19,10 @@ enum Kind {
     ScaleMass,
     MoveMass,
     ScaleSection,
+    Sweep,
+    Dihedral,
+    ScaleSurface,
+    MakeRigid,
 }
 
 impl Kind {
@@ -29,6 +33,9 @@ impl Kind {
             Kind::ScaleMass => &["kind", "component", "mass", "factor"],
             Kind::MoveMass => &["kind", "component", "mass", "offset"],
             Kind::ScaleSection => &["kind", "components", "property", "factor", "span_range"],
+            Kind::Sweep | Kind::Dihedral => &["kind", "components", "angle_deg"],
+            Kind::ScaleSurface => &["kind", "components", "factor", "section_law"],
+            Kind::MakeRigid => &["kind", "components", "rigid"],
         }
     }
 }
@@ -43,6 +50,9 @@ const ALL: &[&str] = &[
     "factor",
     "property",
     "span_range",
+    "angle_deg",
+    "section_law",
+    "rigid",
 ];
 
 /// A field name, accepted if the delta's kind (when already read) has it.
@@ -84,6 +94,9 @@ struct Fields<N> {
     factor: Option<N>,
     property: Option<SectionProperty>,
     span_range: Option<[N; 2]>,
+    angle_deg: Option<N>,
+    section_law: Option<SizeLaw>,
+    rigid: Option<N>,
 }
 
 fn set<T, E: de::Error>(slot: &mut Option<T>, name: &'static str, value: T) -> Result<(), E> {
@@ -111,6 +124,9 @@ impl<N> Fields<N> {
             ("factor", self.factor.is_some()),
             ("property", self.property.is_some()),
             ("span_range", self.span_range.is_some()),
+            ("angle_deg", self.angle_deg.is_some()),
+            ("section_law", self.section_law.is_some()),
+            ("rigid", self.rigid.is_some()),
         ] {
             if present && !allowed.contains(&name) {
                 return Err(E::unknown_field(name, allowed));
@@ -163,6 +179,23 @@ impl<N> Fields<N> {
                     },
                 }
             }
+            Kind::Sweep => DesignDelta::Sweep {
+                components: need(self.components, "components")?,
+                angle_deg: need(self.angle_deg, "angle_deg")?,
+            },
+            Kind::Dihedral => DesignDelta::Dihedral {
+                components: need(self.components, "components")?,
+                angle_deg: need(self.angle_deg, "angle_deg")?,
+            },
+            Kind::ScaleSurface => DesignDelta::ScaleSurface {
+                components: need(self.components, "components")?,
+                factor: need(self.factor, "factor")?,
+                section_law: need(self.section_law, "section_law")?,
+            },
+            Kind::MakeRigid => DesignDelta::MakeRigid {
+                components: need(self.components, "components")?,
+                rigid: need(self.rigid, "rigid")?,
+            },
         })
     }
 }
@@ -175,7 +208,8 @@ impl<'de, N: Deserialize<'de>> Visitor<'de> for DeltaVisitor<N> {
     fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
         f.write_str(
             "a design delta: an object with \"kind\" (wing_stiffness, translate, \
-             translate_symmetric, scale_mass, move_mass or scale_section) and its fields",
+             translate_symmetric, scale_mass, move_mass, scale_section, sweep, dihedral, \
+             scale_surface or make_rigid) and its fields",
         )
     }
 
@@ -190,6 +224,9 @@ impl<'de, N: Deserialize<'de>> Visitor<'de> for DeltaVisitor<N> {
             factor: None,
             property: None,
             span_range: None,
+            angle_deg: None,
+            section_law: None,
+            rigid: None,
         };
         while let Some(key) = map.next_key_seed(Key(f.kind))? {
             match key {
@@ -206,6 +243,9 @@ impl<'de, N: Deserialize<'de>> Visitor<'de> for DeltaVisitor<N> {
                 "factor" => set(&mut f.factor, key, map.next_value()?)?,
                 "property" => set(&mut f.property, key, map.next_value()?)?,
                 "span_range" => set(&mut f.span_range, key, map.next_value()?)?,
+                "angle_deg" => set(&mut f.angle_deg, key, map.next_value()?)?,
+                "section_law" => set(&mut f.section_law, key, map.next_value()?)?,
+                "rigid" => set(&mut f.rigid, key, map.next_value()?)?,
                 other => return Err(de::Error::unknown_field(other, ALL)),
             }
         }

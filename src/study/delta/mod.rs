@@ -96,6 +96,110 @@ pub enum DesignDelta<N = f64> {
         /// [from, to] with 0 ≤ from < to ≤ 1.
         span_range: [N; 2],
     },
+    /// Sweep change: each lifting-surface component turns rigidly about the vertical (z) axis
+    /// through its first node (its root) so that its tip moves aft by a positive angle; a left
+    /// component (tip at smaller y than its root) turns the other way, so a right/left pair
+    /// stays mirror images. Nodes, beam orientations, lumped masses (offset and inertia) and
+    /// leading edges turn; chords stay streamwise with their length, twist and airfoil
+    /// (a rotated, not a sheared, sweep: the strips stay on the turned beam). `docs/design-deltas.md`.
+    Sweep {
+        /// Lifting-surface components, each turned about its own root.
+        components: Vec<String>,
+        /// Change of sweep, tip aft positive, |Δ| ≤ 45 [deg].
+        angle_deg: N,
+    },
+    /// Dihedral change: each lifting-surface component turns rigidly about the streamwise (x)
+    /// axis through its first node so that its tip rises by a positive angle (a left component
+    /// the other way). Everything turns as in `sweep`; chords, being streamwise, are unchanged.
+    Dihedral {
+        /// Lifting-surface components, each turned about its own root.
+        components: Vec<String>,
+        /// Change of dihedral, tip up positive, |Δ| ≤ 45 [deg].
+        angle_deg: N,
+    },
+    /// Size scaling of lifting-surface components (e.g. an HTP or VTP): every length of the
+    /// component (node positions, leading edges and chords, mass offsets) scales by `factor`
+    /// about its first node, so span and chord scale by s and the planform area by s²; the
+    /// section properties and masses follow `section_law`.
+    ScaleSurface {
+        /// Lifting-surface components, each scaled about its own root.
+        components: Vec<String>,
+        /// Geometric scale s, 0 < s ≤ 10 [-].
+        factor: N,
+        /// How section stiffness, mass and inertia scale with s.
+        section_law: SizeLaw,
+    },
+    /// Flexible or rigid components: at `rigid` = 1 every node of each component follows one
+    /// master node of it through exact rigid links (the component's beams keep their mass and
+    /// lifting surfaces but can no longer deform); at 0 the component is left as it is.
+    MakeRigid {
+        /// Components made rigid, each on its own master node.
+        components: Vec<String>,
+        /// 0 (flexible, unchanged) or 1 (rigid) [-].
+        rigid: N,
+    },
+}
+
+/// How a section scales with a surface's geometric scale s (`scale_surface`); the exponents,
+/// thin-walled values, are in `docs/design-deltas.md`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum SizeLaw {
+    /// Every length scales, wall thickness included: EA, GA, mass per length ∝ s²; EI, GJ,
+    /// torsional inertia per length ∝ s⁴; lumped masses ∝ s³, their inertia ∝ s⁵.
+    GeometricSimilarity,
+    /// Box width and height scale, the skin gauge is held (mass ∝ area, as statistical tail
+    /// mass laws): EA, GA, mass per length ∝ s; EI, GJ, torsional inertia per length ∝ s³;
+    /// lumped masses ∝ s², their inertia ∝ s⁴.
+    ConstantGauge,
+    /// Sections and lumped masses held: only the geometry (and so the aerodynamics and the
+    /// element lengths) changes.
+    Held,
+}
+
+impl SizeLaw {
+    /// The powers of s the law applies.
+    pub fn exponents(self) -> SizeExponents {
+        match self {
+            SizeLaw::GeometricSimilarity => SizeExponents {
+                area: 2,
+                second_moment: 4,
+                lumped_mass: 3,
+                lumped_inertia: 5,
+                length: 1,
+                wall: 1,
+            },
+            SizeLaw::ConstantGauge => SizeExponents {
+                area: 1,
+                second_moment: 3,
+                lumped_mass: 2,
+                lumped_inertia: 4,
+                length: 1,
+                wall: 0,
+            },
+            SizeLaw::Held => SizeExponents {
+                area: 0,
+                second_moment: 0,
+                lumped_mass: 0,
+                lumped_inertia: 0,
+                length: 0,
+                wall: 0,
+            },
+        }
+    }
+}
+
+/// Powers of s a [`SizeLaw`] applies: `area` to EA, GA and mass per length, `second_moment` to
+/// EI, GJ and torsional inertia per length, `length` to the section CG offset and the box width
+/// and height, `wall` to the box wall.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SizeExponents {
+    pub area: i32,
+    pub second_moment: i32,
+    pub lumped_mass: i32,
+    pub lumped_inertia: i32,
+    pub length: i32,
+    pub wall: i32,
 }
 
 /// A delta of a generic study parameter: numeric fields are linear maps of its value x.
@@ -154,6 +258,10 @@ impl<N> DesignDelta<N> {
             DesignDelta::ScaleSection { .. } | DesignDelta::ScaleSectionSpan { .. } => {
                 "scale_section"
             }
+            DesignDelta::Sweep { .. } => "sweep",
+            DesignDelta::Dihedral { .. } => "dihedral",
+            DesignDelta::ScaleSurface { .. } => "scale_surface",
+            DesignDelta::MakeRigid { .. } => "make_rigid",
         }
     }
 
@@ -216,6 +324,33 @@ impl<N> DesignDelta<N> {
                 factor: f(factor),
                 span_range: [f(&span_range[0]), f(&span_range[1])],
             },
+            DesignDelta::Sweep {
+                components,
+                angle_deg,
+            } => DesignDelta::Sweep {
+                components: components.clone(),
+                angle_deg: f(angle_deg),
+            },
+            DesignDelta::Dihedral {
+                components,
+                angle_deg,
+            } => DesignDelta::Dihedral {
+                components: components.clone(),
+                angle_deg: f(angle_deg),
+            },
+            DesignDelta::ScaleSurface {
+                components,
+                factor,
+                section_law,
+            } => DesignDelta::ScaleSurface {
+                components: components.clone(),
+                factor: f(factor),
+                section_law: *section_law,
+            },
+            DesignDelta::MakeRigid { components, rigid } => DesignDelta::MakeRigid {
+                components: components.clone(),
+                rigid: f(rigid),
+            },
         }
     }
 
@@ -233,7 +368,11 @@ impl<N> DesignDelta<N> {
             DesignDelta::WingStiffness { components, .. }
             | DesignDelta::Translate { components, .. }
             | DesignDelta::ScaleSection { components, .. }
-            | DesignDelta::ScaleSectionSpan { components, .. } => list(components),
+            | DesignDelta::ScaleSectionSpan { components, .. }
+            | DesignDelta::Sweep { components, .. }
+            | DesignDelta::Dihedral { components, .. }
+            | DesignDelta::ScaleSurface { components, .. }
+            | DesignDelta::MakeRigid { components, .. } => list(components),
             DesignDelta::TranslateSymmetric { components, .. } => list(components),
             DesignDelta::ScaleMass { component, .. } | DesignDelta::MoveMass { component, .. } => {
                 vec![(".component".into(), component.as_str())]
@@ -290,7 +429,12 @@ mod tests {
              "offset": [0.1, 0, 0]},
             {"kind": "scale_section", "components": ["wing_right"], "property": "ei1",
              "factor": 1.2, "span_range": [0, 0.5]},
-            {"components": ["wing_left"], "kind": "translate", "offset": [0, 0, 0.5]}
+            {"components": ["wing_left"], "kind": "translate", "offset": [0, 0, 0.5]},
+            {"kind": "sweep", "components": ["wing_right", "wing_left"], "angle_deg": 5},
+            {"angle_deg": -2, "kind": "dihedral", "components": ["htp_right"]},
+            {"kind": "scale_surface", "components": ["vtp"], "factor": 1.1,
+             "section_law": "constant_gauge"},
+            {"kind": "make_rigid", "components": ["fuselage"], "rigid": 1}
         ]"#;
         let deltas: Vec<DesignDelta> = serde_json::from_str(text).unwrap();
         assert_eq!(deltas[0], Parameter::WingStiffness.deltas(0.55)[0]);
@@ -300,6 +444,15 @@ mod tests {
         assert_eq!(deltas[6].kind(), "scale_section");
         assert!(matches!(deltas[6], DesignDelta::ScaleSectionSpan { .. }));
         assert!(matches!(deltas[7], DesignDelta::Translate { .. }));
+        let kinds: Vec<&str> = deltas[8..].iter().map(DesignDelta::kind).collect();
+        assert_eq!(kinds, ["sweep", "dihedral", "scale_surface", "make_rigid"]);
+        assert!(matches!(
+            deltas[10],
+            DesignDelta::ScaleSurface {
+                section_law: SizeLaw::ConstantGauge,
+                ..
+            }
+        ));
         let back: Vec<DesignDelta> =
             serde_json::from_str(&serde_json::to_string(&deltas).unwrap()).unwrap();
         assert_eq!(back, deltas);
