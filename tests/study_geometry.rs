@@ -4,6 +4,7 @@
 //! fuselage 10⁶ times stiffer, the JSON paths of refused deltas, and every delta kind driven by
 //! a generic parameter.
 
+use flexloads::analysis::ModelSummary;
 use flexloads::model::{Component, Connection, NodeRef, StickModel};
 use flexloads::reference::gbj;
 use flexloads::structure::{LinearStructure, ModalAnalysis, describe};
@@ -67,6 +68,7 @@ fn swept_wing_tips_follow_the_turned_root_to_tip_line() {
     for (name, side) in [("wing_right", 1.0), ("wing_left", -1.0)] {
         let (b, s) = (component(&base, name), component(&out.model, name));
         let root = b.nodes[0].position;
+        let tip0 = b.nodes.last().unwrap().position;
         assert_eq!(s.nodes[0].position, root, "{name}: the root stays");
         // Each point turns in the horizontal plane: its horizontal distance from the root
         // keeps its length, its angle aft of the y axis grows by Δ; z stays.
@@ -90,7 +92,6 @@ fn swept_wing_tips_follow_the_turned_root_to_tip_line() {
             );
         }
         let tip = s.nodes.last().unwrap().position;
-        let tip0 = b.nodes.last().unwrap().position;
         eprintln!("{name}: tip {tip0:?} -> {tip:?}");
         assert!(
             tip[0] - tip0[0] > 2.0,
@@ -110,14 +111,29 @@ fn swept_wing_tips_follow_the_turned_root_to_tip_line() {
             &b.lifting_surfaces[0].stations,
             &s.lifting_surfaces[0].stations,
         );
+        // Each station moves with the point of the (straight) beam at its spanwise position
+        // η, taken in the y–z plane; the root chord stays on the plane of symmetry.
+        let axis = sub(tip0, root);
         for (a, z) in sb.iter().zip(ss) {
-            assert!(norm(sub(z.leading_edge, turned(a.leading_edge))) < 1e-12);
+            let d = sub(a.leading_edge, root);
+            let eta = (d[1] * axis[1] + d[2] * axis[2]) / (axis[1].powi(2) + axis[2].powi(2));
+            let q = [0, 1, 2].map(|i| root[i] + eta * axis[i]);
+            let want = [0, 1, 2].map(|i| a.leading_edge[i] + turned(q)[i] - q[i]);
+            assert!(
+                norm(sub(z.leading_edge, want)) < 1e-12,
+                "{name}: {:?}",
+                z.leading_edge
+            );
             assert_eq!(
                 (z.chord, z.twist_deg),
                 (a.chord, a.twist_deg),
                 "streamwise chord kept"
             );
         }
+        assert_eq!(
+            ss[0].leading_edge, sb[0].leading_edge,
+            "the root chord stays"
+        );
     }
     // The pair stays mirror images bit for bit.
     let (r, l) = (
@@ -131,6 +147,26 @@ fn swept_wing_tips_follow_the_turned_root_to_tip_line() {
         out.outcomes[0],
         DeltaOutcome::Rotated { components: 2, .. }
     ));
+    // The wing's lift slope moves smoothly with the sweep (a root chord pushed across the
+    // plane of symmetry gave the vortex lattice overlapping roots: C_Lα = −2.4 at −0.5°).
+    let cl_alpha = |deg: f64| {
+        let m = applied(
+            &base,
+            json!({ "kind": "sweep", "components": ["wing_right", "wing_left"], "angle_deg": deg }),
+        )
+        .model;
+        let v = m.validate().expect("valid");
+        let s = ModelSummary::compute(&v, 0).expect("summary");
+        s.aerodynamics.expect("aerodynamics").cl_alpha
+    };
+    let c: Vec<f64> = [-2.0, -0.5, 0.0, 0.5, 2.0].map(cl_alpha).to_vec();
+    eprintln!("C_Lα at sweep changes −2, −0.5, 0, 0.5, 2°: {c:?}");
+    for w in c.windows(2) {
+        assert!(
+            w[1] < w[0] && w[0] - w[1] < 0.03 * c[2],
+            "C_Lα falls slowly with sweep: {c:?}"
+        );
+    }
     // A zero change leaves every bit.
     let zero = applied(
         &base,

@@ -3,8 +3,10 @@
 //! about the root with a stated law for the sections.
 //!
 //! A rotation R turns positions about the root r (p′ = r + R·(p − r)), beam orientation vectors
-//! (v′ = R·v), lumped-mass offsets (o′ = R·o) and inertia tensors (J′ = R·J·Rᵀ). Leading edges
-//! turn like nodes; chords stay streamwise with their length (a rotated sweep). A scale s maps
+//! (v′ = R·v), lumped-mass offsets (o′ = R·o) and inertia tensors (J′ = R·J·Rᵀ). Under a
+//! dihedral change leading edges turn like nodes; under a sweep change each station moves with
+//! the beam point at its spanwise position, chords staying streamwise with their length (the
+//! planform of the turned beam, root chord in place). A scale s maps
 //! p′ = r + s·(p − r), chords c′ = s·c, and the sections by [`SizeLaw::exponents`].
 
 use std::collections::BTreeSet;
@@ -101,11 +103,18 @@ pub(super) fn rotate(
         }
         let r = turn.matrix(angle_deg, sign);
         let c = &mut m.components[ci];
-        let (root, _) = root_and_tip(c);
+        let (root, tip) = root_and_tip(c);
         let about = |p: &mut [f64; 3]| *p = add(root, mul(&r, sub(*p, root)));
+        let before: Vec<[f64; 3]> = c.nodes.iter().map(|n| n.position).collect();
         for n in c.nodes.iter_mut().skip(1) {
             about(&mut n.position);
         }
+        let moved_by: Vec<[f64; 3]> = c
+            .nodes
+            .iter()
+            .zip(&before)
+            .map(|(n, b)| sub(n.position, *b))
+            .collect();
         for e in &mut c.elements {
             e.orientation = mul(&r, e.orientation);
         }
@@ -115,9 +124,16 @@ pub(super) fn rotate(
             moved += lm.mass;
         }
         for ls in &mut c.lifting_surfaces {
-            ls.stations
-                .iter_mut()
-                .for_each(|st| about(&mut st.leading_edge));
+            for st in &mut ls.stations {
+                match turn {
+                    // x is the axis: the streamwise strips turn exactly with the beam.
+                    Turn::Dihedral => about(&mut st.leading_edge),
+                    Turn::Sweep => {
+                        let d = beam_displacement(&before, &moved_by, root, tip, st.leading_edge);
+                        st.leading_edge = add(st.leading_edge, d);
+                    }
+                }
+            }
         }
     }
     if angle_deg != 0.0 {
@@ -210,6 +226,48 @@ pub(super) fn scale(
     }
     warn_links(m, delta, selected, "scale_surface", warnings);
     Ok(())
+}
+
+/// Displacement of the beam at the spanwise position of point `p` under a sweep rotation: the
+/// nodes' displacements interpolated linearly in η, the position along the root-to-tip line in
+/// the y–z plane (chordwise x left out, so a station's whole streamwise chord has one η). A
+/// station at the root (η ≤ 0) keeps its place: a root chord on the plane of symmetry stays
+/// there, where a rigid turn about the root node would open a gap or an overlap with the mirror
+/// wing's root (a vortex lattice with overlapping roots has a meaningless C_Lα).
+fn beam_displacement(
+    nodes: &[[f64; 3]],
+    moved_by: &[[f64; 3]],
+    root: [f64; 3],
+    tip: [f64; 3],
+    p: [f64; 3],
+) -> [f64; 3] {
+    let axis = [0.0, tip[1] - root[1], tip[2] - root[2]];
+    let l2 = axis[1] * axis[1] + axis[2] * axis[2];
+    let eta = |q: [f64; 3]| ((q[1] - root[1]) * axis[1] + (q[2] - root[2]) * axis[2]) / l2;
+    let mut at: Vec<(f64, [f64; 3])> = nodes
+        .iter()
+        .zip(moved_by)
+        .map(|(q, d)| (eta(*q), *d))
+        .collect();
+    at.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let e = eta(p);
+    let (Some(first), Some(last)) = (at.first(), at.last()) else {
+        return [0.0; 3];
+    };
+    if e <= first.0 {
+        return first.1;
+    }
+    if e >= last.0 {
+        return last.1;
+    }
+    for w in at.windows(2) {
+        let ((e0, d0), (e1, d1)) = (w[0], w[1]);
+        if e <= e1 && e1 > e0 {
+            let t = (e - e0) / (e1 - e0);
+            return [0, 1, 2].map(|i| d0[i] + t * (d1[i] - d0[i]));
+        }
+    }
+    last.1
 }
 
 /// A component that has a lifting surface and nodes.

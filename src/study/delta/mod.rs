@@ -99,9 +99,9 @@ pub enum DesignDelta<N = f64> {
     /// Sweep change: each lifting-surface component turns rigidly about the vertical (z) axis
     /// through its first node (its root) so that its tip moves aft by a positive angle; a left
     /// component (tip at smaller y than its root) turns the other way, so a right/left pair
-    /// stays mirror images. Nodes, beam orientations, lumped masses (offset and inertia) and
-    /// leading edges turn; chords stay streamwise with their length, twist and airfoil
-    /// (a rotated, not a sheared, sweep: the strips stay on the turned beam). `docs/design-deltas.md`.
+    /// stays mirror images. Nodes, beam orientations and lumped masses (offset and inertia) turn;
+    /// each lifting-surface station moves with the beam point at its spanwise position, its chord
+    /// streamwise with its length, twist and airfoil (the root chord stays). `docs/design-deltas.md`.
     Sweep {
         /// Lifting-surface components, each turned about its own root.
         components: Vec<String>,
