@@ -502,7 +502,8 @@ components:
             wrong_length, invalid_value; for values out_of_range, not_finite, unknown_schema,
             empty_list, bounds_order, not_multiple_of_step, too_many_points,
             scheme_out_of_range, invalid_name, unknown_component, unknown_mass, invalid_delta,
-            delta_makes_model_invalid, invalid_gust; and the model's own codes.
+            delta_makes_model_invalid, invalid_gust, unknown_control_variable,
+            unknown_station, unknown_tip, duplicate_monitor; and the model's own codes.
         expected: { type: string, description: "What a valid document has there." }
         found: { type: string, description: "What this document has there." }
     StickModelDocument:
@@ -630,11 +631,14 @@ components:
             required: [station, one_g, max, max_time, min, min_time]
             properties:
               station: { type: string }
-              one_g: { type: number, description: "1-g out-of-plane bending moment [N·m]" }
-              max: { type: number }
-              max_time: { type: number }
-              min: { type: number }
-              min_time: { type: number }
+              one_g: { type: number, description: "1-g out-of-plane bending moment (about the element's z axis, positive bending the tip up) [N·m]" }
+              max: { type: number, description: "[N·m]" }
+              max_time: { type: number, description: "On the step grid [s]" }
+              min: { type: number, description: "[N·m]" }
+              min_time: { type: number, description: "On the step grid [s]" }
+              in_plane_moment: { $ref: "#/components/schemas/LoadPeaks" }
+              torsion: { $ref: "#/components/schemas/LoadPeaks" }
+              shear: { $ref: "#/components/schemas/LoadPeaks" }
         tips:
           type: array
           description: "Elastic tip deflection of every wing and tail tip (body frame, from the jig, positive up) [m]."
@@ -648,6 +652,19 @@ components:
               max_time: { type: number }
               min: { type: number }
               min_time: { type: number }
+        noise_floor:
+          type: object
+          description: "Values below these magnitudes are reported as 0: 1e-8 (the Newton force tolerance) times the run's largest |moment|, |shear| and |tip deflection|."
+          properties:
+            relative: { type: number, description: "[-]" }
+            moment: { type: number, description: "[N·m]" }
+            shear: { type: number, description: "[N]" }
+            tip_deflection: { type: number, description: "[m]" }
+        units:
+          type: object
+          description: "Unit of every numeric field with one, keyed by its path in the result (`[]`: each element of an array)."
+          additionalProperties: { type: string }
+        inputs: { $ref: "#/components/schemas/Provenance" }
         diagnostics:
           type: object
           required: [steps, newton_iterations, worst_residual, wall_time_s, symmetric_half]
@@ -659,6 +676,33 @@ components:
             symmetric_half:
               type: boolean
               description: the whole run solved in the symmetric half of the DOF space (mirror-symmetric aircraft and loads)
+    LoadPeaks:
+      type: object
+      description: "1-g value and extremes over time of one section load (element axes: in-plane bending about y, torsion about x [N·m]; out-of-plane shear along y [N])."
+      required: [one_g, max, max_time, min, min_time]
+      properties:
+        one_g: { type: number }
+        max: { type: number }
+        max_time: { type: number, description: "[s]" }
+        min: { type: number }
+        min_time: { type: number, description: "[s]" }
+    Provenance:
+      type: object
+      description: "What a result was computed from and by."
+      required: [code_version, model_hash, request_hash]
+      properties:
+        code_version: { type: string, description: "Crate version, `+commit` when the build set FLEXLOADS_GIT_COMMIT." }
+        model_hash: { type: string, description: "SHA-256 of the model's canonical document (its content hash in the store)." }
+        request_hash: { type: string, description: "SHA-256 of the request: a run's run key; a study's definition with the model by hash." }
+    Monitor:
+      type: object
+      description: "A monitored quantity of a study: a section load at a station or a tip's deflection."
+      required: [quantity, unit]
+      properties:
+        station: { type: string }
+        tip: { type: string }
+        quantity: { type: string, enum: [bending_moment, in_plane_moment, torsion, shear, tip_deflection] }
+        unit: { type: string }
     RunDetail:
       allOf: [{ $ref: "#/components/schemas/Run" }]
       type: object
@@ -789,9 +833,23 @@ components:
           required: [allowable_error, design_points, parameters, ranking]
           properties:
             allowable_error: { type: number }
+            monitor: { $ref: "#/components/schemas/Monitor" }
             design_points: { type: array }
             parameters: { type: array }
             ranking: { type: array }
+            further_monitors:
+              type: array
+              description: "The second and further monitored quantities, each with its design points, parameters and ranking."
+              items:
+                type: object
+                required: [monitor, design_points, parameters, ranking]
+                properties:
+                  monitor: { $ref: "#/components/schemas/Monitor" }
+                  design_points: { type: array }
+                  parameters: { type: array }
+                  ranking: { type: array }
+            units: { type: object, additionalProperties: { type: string } }
+            inputs: { $ref: "#/components/schemas/Provenance" }
     Derivative:
       type: [object, "null"]
       properties:
@@ -812,6 +870,18 @@ components:
       properties:
         study_id: { type: string }
         station: { type: string }
+        monitor: { $ref: "#/components/schemas/Monitor" }
+        further_monitors:
+          type: array
+          items:
+            type: object
+            required: [monitor, parameters, ranking]
+            properties:
+              monitor: { $ref: "#/components/schemas/Monitor" }
+              parameters: { type: array }
+              ranking: { type: array }
+        units: { type: object, additionalProperties: { type: string } }
+        inputs: { $ref: "#/components/schemas/Provenance" }
         allowable_error: { type: number }
         parameters:
           type: array

@@ -182,6 +182,12 @@ impl MotionRecorder {
     }
 }
 
+/// The names of a model's lifting-surface tips, as its runs report them (`{component}_tip`,
+/// `_right`/`_left` when a component spans both sides).
+pub fn tip_names(model: &ValidatedModel) -> Vec<String> {
+    tips(model).into_iter().map(|t| t.name).collect()
+}
+
 /// Outermost node in y, per side, of every wing and horizontal-tail component.
 fn tips(model: &ValidatedModel) -> Vec<Tip> {
     let topo = model.topology();

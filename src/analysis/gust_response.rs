@@ -12,6 +12,7 @@ use serde::Serialize;
 
 use super::aeroelastic::{AeroForcing, AeroelasticModel};
 use super::flight_motion::{MotionRecorder, RigidBodyHistory, TipDeflectionHistory};
+use super::result_numbers::on_step_grid;
 use super::trim::{MAX_TRIM_INCIDENCE_DEG, TrimState};
 use crate::aero::GustEncounter;
 use crate::model::ValidatedModel;
@@ -291,7 +292,7 @@ pub fn gust_response(
             worst = worst.max(norm);
         }
         state = next;
-        times.push(state.time);
+        times.push(on_step_grid(state.time, options.step));
         record(&mut histories, &state);
         motion.record(lin, &state);
         tail_downwash.extend(forcing.tail_downwash(state.time));

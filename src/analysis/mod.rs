@@ -9,6 +9,8 @@ mod gust_response;
 mod model_summary;
 mod request;
 mod request_check;
+mod result_numbers;
+mod run_result;
 mod steady_aero;
 mod step_check;
 mod trim;
@@ -19,7 +21,7 @@ pub use aeroelastic::{
     AeroForcing, AeroelasticError, AeroelasticModel, FlightPoint, STANDARD_GRAVITY, VlmCache,
     state_at_rest,
 };
-pub use flight_motion::{MotionRecorder, RigidBodyHistory, TipDeflectionHistory};
+pub use flight_motion::{MotionRecorder, RigidBodyHistory, TipDeflectionHistory, tip_names};
 pub use flutter::{
     BodyRoot, DIVERGENCE_MODES, FlutterError, FlutterOptions, FreeFlutterOptions, FreeInstability,
     FreeSpeedPoint, FreeStabilityResult, Instability, NonlinearFlutterOptions,
@@ -36,12 +38,19 @@ pub use model_summary::{
 };
 pub use request::{
     ANALYSIS_SCHEMA, AnalysisError, AnalysisOptions, AnalysisRequest, AnalysisResult, FlightSpec,
-    GustAxis, GustSense, GustSpec, Increment, KinematicsChoice, ModelSource, RunResult,
-    StationResult, TipResult, TrimSpec, control_variables, run_analysis,
+    GustAxis, GustSense, GustSpec, Increment, KinematicsChoice, ModelSource, TrimSpec,
+    control_variables, pitch_control_issue, run_analysis,
 };
 pub(crate) use request_check::Issues;
 pub use request_check::{
     OUT_OF_RANGE, flight_issues, gust_issues, options_issues, schema_issue, with_id,
+};
+pub use result_numbers::{
+    NOISE_FLOOR_RELATIVE, NoiseFloor, Provenance, TIME_UNIT, code_version, on_step_grid,
+};
+pub use run_result::{
+    LoadPeaks, MissingPeaks, Quantity, RunPeaks, RunResult, StationResult, TipResult, peaks_of,
+    run_units,
 };
 pub use step_check::{
     NEGLIGIBLE_LOAD, RunStepChange, STEP_TOLERANCE, StationStepChange, StepConvergence,

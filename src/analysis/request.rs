@@ -6,8 +6,10 @@ use serde::{Deserialize, Serialize};
 
 use super::aeroelastic::{AeroelasticError, AeroelasticModel, FlightPoint};
 use super::flutter::{StaticDivergence, divergence_behind, divergence_note};
-use super::gust_response::{GustResponse, GustRunError, GustRunOptions, extremes, gust_response};
-use super::trim::{TrimError, TrimOptions, TrimReport, trim};
+use super::gust_response::{GustResponse, GustRunError, GustRunOptions, gust_response};
+use super::result_numbers::Provenance;
+use super::run_result::RunResult;
+use super::trim::{TrimError, TrimOptions, trim};
 use crate::aero::{GustDirection, GustEncounter, GustError, GustProfile, GustSign};
 use crate::model::{StickModel, ValidatedModel};
 use crate::structure::Kinematics;
@@ -229,6 +231,27 @@ pub fn control_variables(model: &StickModel) -> Vec<String> {
         .collect()
 }
 
+/// The issue of a pitch trim variable that is none of `model`'s control variables, at
+/// `$.trim.pitch_control` (the same check for analyses and studies).
+pub fn pitch_control_issue(
+    trim: &TrimSpec,
+    model: &StickModel,
+) -> Option<crate::model::ValidationIssue> {
+    let controls = control_variables(model);
+    match &trim.pitch_control {
+        Some(name) if !controls.contains(name) => Some(crate::model::ValidationIssue {
+            path: "$.trim.pitch_control".into(),
+            code: "unknown_control_variable",
+            expected: format!(
+                "one of the model's control variables [{}]",
+                controls.join(", ")
+            ),
+            found: format!("\"{name}\""),
+        }),
+        _ => None,
+    }
+}
+
 /// One analysis request.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
@@ -253,77 +276,6 @@ pub struct AnalysisRequest {
     pub options: AnalysisOptions,
 }
 
-/// Peaks of one station in one run.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct StationResult {
-    pub station: String,
-    pub one_g: f64,
-    pub max: f64,
-    pub max_time: f64,
-    pub min: f64,
-    pub min_time: f64,
-}
-
-/// Trimmed, largest and smallest elastic deflection of a lifting-surface tip [m].
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct TipResult {
-    pub tip: String,
-    pub one_g: f64,
-    pub max: f64,
-    pub max_time: f64,
-    pub min: f64,
-    pub min_time: f64,
-}
-
-/// One kinematics' trim and gust response.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct RunResult {
-    pub kinematics: Kinematics,
-    pub trim: TrimReport,
-    pub stations: Vec<StationResult>,
-    /// Tip deflections (body frame, from the jig, positive up).
-    pub tips: Vec<TipResult>,
-    pub diagnostics: super::gust_response::RunDiagnostics,
-}
-
-impl RunResult {
-    /// The peaks and diagnostics of a completed gust run from its trim.
-    pub fn new(trim: &TrimReport, response: &GustResponse) -> RunResult {
-        RunResult {
-            kinematics: response.kinematics,
-            trim: trim.clone(),
-            stations: response
-                .peaks
-                .iter()
-                .map(|p| StationResult {
-                    station: p.name.clone(),
-                    one_g: p.one_g,
-                    max: p.max.value,
-                    max_time: p.max.time,
-                    min: p.min.value,
-                    min_time: p.min.time,
-                })
-                .collect(),
-            tips: response
-                .tips
-                .iter()
-                .map(|t| {
-                    let (one_g, max, min) = extremes(&t.deflection, &response.times);
-                    TipResult {
-                        tip: t.name.clone(),
-                        one_g,
-                        max: max.value,
-                        max_time: max.time,
-                        min: min.value,
-                        min_time: min.time,
-                    }
-                })
-                .collect(),
-            diagnostics: response.diagnostics,
-        }
-    }
-}
-
 /// Nonlinear increment Δ = M_NL − M_L of a station's peaks.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Increment {
@@ -337,6 +289,9 @@ pub struct Increment {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct AnalysisResult {
     pub model: String,
+    /// The inputs' hashes and the code version, when the caller knows them (the CLI does).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub inputs: Option<Provenance>,
     pub runs: Vec<RunResult>,
     /// Present when both kinematics ran.
     #[serde(skip_serializing_if = "Vec::is_empty")]
@@ -436,6 +391,7 @@ pub fn run_analysis(
     Ok((
         AnalysisResult {
             model: model.model().name.clone(),
+            inputs: None,
             runs,
             nonlinear_increment,
             assumptions: vec![

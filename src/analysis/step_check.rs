@@ -66,7 +66,7 @@ pub fn step_convergence(
         .iter()
         .zip(&fine.runs)
         .map(|(coarse, fine)| {
-            let peak = |s: &super::request::StationResult| s.max.abs().max(s.min.abs());
+            let peak = |s: &super::run_result::StationResult| s.max.abs().max(s.min.abs());
             let largest = coarse.stations.iter().map(peak).fold(0.0, f64::max);
             RunStepChange {
                 kinematics: coarse.kinematics,

@@ -230,11 +230,70 @@ pub async fn results(
 }
 
 /// Per parameter ζ (positive and negative governing peaks), errors, adequate range and verdict,
-/// and the ranking (paper Fig. 26).
+/// and the ranking (paper Fig. 26): of the headline monitored quantity at the top level, of
+/// each further one in `further_monitors`.
 pub fn sensitivities_of(doc: &Value) -> Value {
     let r = &doc["results"];
+    let mut v = json!({
+        "station": doc["station"],
+        "allowable_error": r["allowable_error"],
+        "parameters": parameters_of(r),
+        "ranking": r["ranking"],
+    });
+    if !r["monitor"].is_null() {
+        v["monitor"] = r["monitor"].clone();
+    }
+    if let Some(further) = r["further_monitors"].as_array() {
+        v["further_monitors"] = further
+            .iter()
+            .map(|m| {
+                json!({
+                    "monitor": m["monitor"],
+                    "parameters": parameters_of(m),
+                    "ranking": m["ranking"],
+                })
+            })
+            .collect();
+    }
+    if !r["inputs"].is_null() {
+        v["inputs"] = r["inputs"].clone();
+    }
+    // Results stored before monitors existed are about the wing-root bending moment.
+    let unit = r["monitor"]["unit"].as_str().unwrap_or("N·m");
+    v["units"] = sensitivity_units(unit);
+    v
+}
+
+/// Units of the headline fields of a sensitivities view (`further_monitors[].monitor.unit` is
+/// the quantity unit of each further one).
+fn sensitivity_units(unit: &str) -> Value {
+    let mut u = serde_json::Map::new();
+    for side in ["positive", "negative"] {
+        for z in ["zeta", "zeta_linear", "zeta_nonlinear"] {
+            u.insert(
+                format!("parameters[].{side}.{z}.value"),
+                json!(format!("{unit}/(parameters[].unit)")),
+            );
+        }
+        u.insert(format!("parameters[].{side}.max_error"), json!("-"));
+    }
+    u.insert(
+        "parameters[].adequate_range[]".into(),
+        json!("parameters[].unit"),
+    );
+    for f in [
+        "parameters[].max_error",
+        "parameters[].peak_change",
+        "allowable_error",
+    ] {
+        u.insert(f.into(), json!("-"));
+    }
+    Value::Object(u)
+}
+
+fn parameters_of(r: &Value) -> Vec<Value> {
     let empty = Vec::new();
-    let parameters: Vec<Value> = r["parameters"]
+    r["parameters"]
         .as_array()
         .unwrap_or(&empty)
         .iter()
@@ -260,13 +319,7 @@ pub fn sensitivities_of(doc: &Value) -> Value {
                 "verdict": p["verdict"],
             })
         })
-        .collect();
-    json!({
-        "station": doc["station"],
-        "allowable_error": r["allowable_error"],
-        "parameters": parameters,
-        "ranking": r["ranking"],
-    })
+        .collect()
 }
 
 pub async fn sensitivities(

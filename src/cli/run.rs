@@ -7,7 +7,9 @@ use std::process::ExitCode;
 
 use clap::Args;
 use flexloads::analysis::{GustResponse, run_analysis, step_convergence};
-use flexloads::jobs::read_analysis;
+use flexloads::jobs::{
+    CanonicalModel, RunSpec, analysis_provenance, read_analysis, run_provenance,
+};
 use flexloads::model::StickModel;
 
 use super::CliError;
@@ -42,13 +44,26 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
         Ok(m) => m,
         Err((what, e)) => return Ok(rejected(&what, &args.file, &e)),
     };
-    let (result, histories) = match run_analysis(&request, &model) {
+    let (mut result, histories) = match run_analysis(&request, &model) {
         Ok(r) => r,
         Err(e) => {
             eprintln!("analysis failed: {e}");
             return Ok(ExitCode::from(3));
         }
     };
+    // The hashes the service would give the same request and its runs.
+    let model_hash = CanonicalModel::of(model.model()).hash;
+    result.inputs = Some(analysis_provenance(&request, &model_hash));
+    for run in &mut result.runs {
+        let spec = RunSpec {
+            flight: request.flight,
+            gust: request.gust,
+            trim: request.trim.clone(),
+            options: request.options,
+            kinematics: run.kinematics,
+        };
+        run.inputs = Some(run_provenance(&model_hash, &spec));
+    }
     let mut out = serde_json::to_value(&result)?;
     if args.step_check {
         match step_convergence(&request, &model, &result) {

@@ -8,8 +8,11 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use clap::Args;
-use flexloads::jobs::{default_threads, plan_study, read_study, run_study, study_results};
-use flexloads::study::{ParameterResult, SeriesResult, StudyResults};
+use flexloads::jobs::{
+    CanonicalModel, default_threads, plan_study, read_study, run_study, study_provenance,
+    study_results,
+};
+use flexloads::study::{MonitorResults, ParameterResult, SeriesResult};
 use serde_json::json;
 
 use super::CliError;
@@ -64,13 +67,17 @@ pub fn run(args: &StudyArgs) -> Result<ExitCode, CliError> {
     };
     let run = run_study(&planned, threads, progress);
     eprintln!();
-    let results = match study_results(&planned, &run) {
+    let mut results = match study_results(&planned, &run) {
         Ok(r) => r,
         Err(e) => {
             eprintln!("study failed: {e}");
             return Ok(ExitCode::from(3));
         }
     };
+    results.inputs = Some(study_provenance(
+        &study,
+        &CanonicalModel::of(model.model()).hash,
+    ));
     let stem = args
         .file
         .file_stem()
@@ -86,6 +93,7 @@ pub fn run(args: &StudyArgs) -> Result<ExitCode, CliError> {
     let document = json!({
         "model": model.model().name,
         "station": run.station,
+        "monitors": run.monitors,
         "wall_time_s": run.wall_time_s,
         "threads": run.threads,
         "design_points": planned.design_points.len(),
@@ -98,9 +106,33 @@ pub fn run(args: &StudyArgs) -> Result<ExitCode, CliError> {
         &out.join("results.json"),
         &serde_json::to_string_pretty(&document)?,
     )?;
-    write(&out.join("parameters.csv"), &csv(&results))?;
-    figures(&out, &results, model.model().name.as_str())?;
-    print!("{}", table(&results, run.wall_time_s, &out));
+    let mut text = String::new();
+    for i in 0..planned.monitors.len() {
+        let Some(m) = results.monitor_results(i) else {
+            continue;
+        };
+        // The headline keeps the names of a one-quantity study; the others carry their label.
+        let suffix = if i == 0 {
+            String::new()
+        } else {
+            format!("-{}-{}", m.monitor.location(), m.monitor.quantity.name())
+        };
+        write(&out.join(format!("parameters{suffix}.csv")), &csv(&m))?;
+        figures(
+            &out,
+            &m,
+            &suffix,
+            results.allowable_error,
+            &model.model().name,
+        )?;
+        text.push_str(&table(&m));
+    }
+    print!("{text}");
+    println!(
+        "\nwall time {:.1} s; results, CSV and figures in {}",
+        run.wall_time_s,
+        out.display()
+    );
     Ok(ExitCode::SUCCESS)
 }
 
@@ -111,9 +143,17 @@ fn write(path: &Path, text: &str) -> Result<(), CliError> {
     })
 }
 
-fn csv(r: &StudyResults) -> String {
-    let mut out = String::from(
-        "parameter,unit,value,linear_max,nonlinear_max,delta_max,predicted_delta_max,error_max,linear_min,nonlinear_min,delta_min,predicted_delta_min,error_min\n",
+/// A unit as a column-name suffix (`N·m` → `Nm`).
+fn unit_suffix(unit: &str) -> String {
+    unit.replace('·', "").replace('/', "_")
+}
+
+/// One monitored quantity's series per parameter and grid value; the peak columns carry the
+/// quantity's unit, the errors are fractions of |M_NL(x₀)|, `value` is in the row's `unit`.
+fn csv(r: &MonitorResults) -> String {
+    let u = unit_suffix(&r.monitor.unit);
+    let mut out = format!(
+        "parameter,unit,value,linear_max_{u},nonlinear_max_{u},delta_max_{u},predicted_delta_max_{u},error_max,linear_min_{u},nonlinear_min_{u},delta_min_{u},predicted_delta_min_{u},error_min\n"
     );
     for p in &r.parameters {
         let (a, b) = (&p.positive, &p.negative);
@@ -143,13 +183,21 @@ fn points(x: &[f64], y: &[f64]) -> Vec<(f64, f64)> {
     x.iter().copied().zip(y.iter().copied()).collect()
 }
 
-fn figures(dir: &Path, r: &StudyResults, model: &str) -> Result<(), CliError> {
+fn figures(
+    dir: &Path,
+    r: &MonitorResults,
+    suffix: &str,
+    allowable: f64,
+    model: &str,
+) -> Result<(), CliError> {
+    let m = &r.monitor;
+    let what = format!("{} {}", m.location(), m.quantity.words());
     for p in &r.parameters {
         let n = name(p);
         let peaks = LineChart {
-            title: format!("{model}: peak wing root bending moment vs {n}"),
+            title: format!("{model}: peak {what} vs {n}"),
             x_label: format!("{n} [{}]", p.unit),
-            y_label: "[N·m]".into(),
+            y_label: format!("[{}]", m.unit),
             series: vec![
                 Series {
                     name: "linear, positive".into(),
@@ -174,16 +222,24 @@ fn figures(dir: &Path, r: &StudyResults, model: &str) -> Result<(), CliError> {
             ],
             band: Vec::new(),
         };
-        write(&dir.join(format!("peaks-{n}.svg")), &peaks.svg())?;
+        write(&dir.join(format!("peaks-{n}{suffix}.svg")), &peaks.svg())?;
         for (side, s) in [("positive", &p.positive), ("negative", &p.negative)] {
+            let chart = IncrementChart {
+                model,
+                what: &what,
+                unit: &m.unit,
+                parameter: &n,
+                parameter_unit: &p.unit,
+                side,
+            };
             write(
-                &dir.join(format!("increment-{side}-{n}.svg")),
-                &increment_chart(model, &n, &p.unit, side, &p.values, s, r.allowable_error).svg(),
+                &dir.join(format!("increment-{side}-{n}{suffix}.svg")),
+                &chart.chart(&p.values, s, allowable).svg(),
             )?;
         }
     }
     let ranking = BarChart {
-        title: format!("{model}: local-sensitivity error over the design range"),
+        title: format!("{model}: local-sensitivity error over the design range ({what})"),
         value_label: "max |Δ − Δ̂| / |M_NL(x₀)|".into(),
         bars: r
             .ranking
@@ -197,54 +253,67 @@ fn figures(dir: &Path, r: &StudyResults, model: &str) -> Result<(), CliError> {
                 )
             })
             .collect(),
-        reference: Some((
-            format!("allowable {:.2} %", 100.0 * r.allowable_error),
-            r.allowable_error,
-        )),
+        reference: Some((format!("allowable {:.2} %", 100.0 * allowable), allowable)),
     };
-    write(&dir.join("ranking.svg"), &ranking.svg())
+    write(&dir.join(format!("ranking{suffix}.svg")), &ranking.svg())
 }
 
-/// Δ with its local-linear prediction and the allowable band around the prediction.
-fn increment_chart(
-    model: &str,
-    n: &str,
-    unit: &str,
-    side: &str,
-    x: &[f64],
-    s: &SeriesResult,
-    allowable: f64,
-) -> LineChart {
-    let tolerance = allowable * s.normaliser.abs();
-    LineChart {
-        title: format!("{model}: nonlinear increment Δ ({side} peak) vs {n}"),
-        x_label: format!("{n} [{unit}]"),
-        y_label: "Δ = M_NL − M_L [N·m]".into(),
-        series: vec![
-            Series {
-                name: "Δ".into(),
-                points: points(x, &s.increment),
-                style: Style::Markers,
-            },
-            Series {
-                name: "local-linear prediction".into(),
-                points: points(x, &s.check.prediction),
-                style: Style::Dashed,
-            },
-        ],
-        band: x
-            .iter()
-            .zip(&s.check.prediction)
-            .map(|(x, p)| (*x, p - tolerance, p + tolerance))
-            .collect(),
+/// What an increment figure is about.
+struct IncrementChart<'a> {
+    model: &'a str,
+    what: &'a str,
+    unit: &'a str,
+    parameter: &'a str,
+    parameter_unit: &'a str,
+    side: &'a str,
+}
+
+impl IncrementChart<'_> {
+    /// Δ with its local-linear prediction and the allowable band around the prediction.
+    fn chart(&self, x: &[f64], s: &SeriesResult, allowable: f64) -> LineChart {
+        let tolerance = allowable * s.normaliser.abs();
+        LineChart {
+            title: format!(
+                "{}: nonlinear increment Δ of the {} ({} peak) vs {}",
+                self.model, self.what, self.side, self.parameter
+            ),
+            x_label: format!("{} [{}]", self.parameter, self.parameter_unit),
+            y_label: format!("Δ = NL − L [{}]", self.unit),
+            series: vec![
+                Series {
+                    name: "Δ".into(),
+                    points: points(x, &s.increment),
+                    style: Style::Markers,
+                },
+                Series {
+                    name: "local-linear prediction".into(),
+                    points: points(x, &s.check.prediction),
+                    style: Style::Dashed,
+                },
+            ],
+            band: x
+                .iter()
+                .zip(&s.check.prediction)
+                .map(|(x, p)| (*x, p - tolerance, p + tolerance))
+                .collect(),
+        }
     }
 }
 
-fn table(r: &StudyResults, wall: f64, dir: &Path) -> String {
+fn table(r: &MonitorResults) -> String {
+    let m = &r.monitor;
     let mut out = String::new();
     let _ = writeln!(
         out,
-        "\n{:>18} {:>8} {:>13} {:>13} {:>11} {:>11} {:>24}  verdict",
+        "\n{} {} [{}]; ζ in {}/(parameter unit)",
+        m.location(),
+        m.quantity.words(),
+        m.unit,
+        m.unit
+    );
+    let _ = writeln!(
+        out,
+        "{:>18} {:>8} {:>13} {:>13} {:>11} {:>11} {:>24}  verdict",
         "parameter",
         "scheme",
         "ζ (+ peak)",
@@ -272,10 +341,5 @@ fn table(r: &StudyResults, wall: f64, dir: &Path) -> String {
                 .unwrap_or_default()
         );
     }
-    let _ = writeln!(
-        out,
-        "\nwall time {wall:.1} s; results, CSV and figures in {}",
-        dir.display()
-    );
     out
 }

@@ -6,7 +6,7 @@ use std::collections::VecDeque;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::{Arc, Mutex, OnceLock};
 
-use super::run_spec::RunSpec;
+use super::run_spec::{RunSpec, run_provenance};
 use crate::analysis::{
     AeroelasticModel, FlightPoint, GustResponse, GustRunOptions, RunResult, STANDARD_GRAVITY,
     TrimState, gust_response, trim,
@@ -143,8 +143,10 @@ pub fn execute(
         };
         let response = gust_response(&point.model, &point.system, t, encounter, &options)
             .map_err(|e| format!("gust response ({}): {e}", super::kinematics_name(k)))?;
+        let mut result = RunResult::new(&t.report, &response);
+        result.inputs = Some(run_provenance(model_hash, spec));
         Ok(RunOutput {
-            result: RunResult::new(&t.report, &response),
+            result,
             histories: histories(&response),
         })
     }));

@@ -15,7 +15,10 @@ mod worker;
 
 pub use executor::{DesignPointCache, QUANTITIES, RIGID_BODY, RunOutput, execute};
 pub use local_pool::{default_threads, run_parallel};
-pub use run_spec::{CanonicalModel, RunSpec, kinematics_name, new_run};
+pub use run_spec::{
+    CanonicalModel, RunSpec, analysis_provenance, kinematics_name, new_run, run_provenance,
+    study_provenance,
+};
 pub use study_finish::{StudyOutcome, finish_study};
 pub use study_runner::{AnalysisFailure, StudyRun, StudyRunError, run_study, study_results};
 pub use submission::{

@@ -4,11 +4,14 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::analysis::{AnalysisOptions, FlightSpec, GustSpec, TrimSpec};
+use crate::analysis::{
+    AnalysisOptions, AnalysisRequest, FlightSpec, GustSpec, ModelSource, Provenance, TrimSpec,
+    code_version,
+};
 use crate::model::StickModel;
 use crate::store::{NewRun, sha256_hex};
 use crate::structure::Kinematics;
-use crate::study::CODE_VERSION;
+use crate::study::{CODE_VERSION, StudyDefinition};
 
 /// The specification a worker reads from the queue (the model travels by hash).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -16,8 +19,8 @@ use crate::study::CODE_VERSION;
 pub struct RunSpec {
     pub flight: FlightSpec,
     pub gust: GustSpec,
-    /// Absent (the first control variable trims) in the runs of studies and of requests that
-    /// name none, so their run keys are those of the code before the field existed.
+    /// Absent (the first control variable trims) in the runs of studies and requests that name
+    /// none, so their run keys are those of the code before the field existed.
     #[serde(default, skip_serializing_if = "TrimSpec::is_default")]
     pub trim: TrimSpec,
     pub options: AnalysisOptions,
@@ -59,5 +62,50 @@ pub fn kinematics_name(k: Kinematics) -> &'static str {
     match k {
         Kinematics::Linear => "linear",
         Kinematics::Nonlinear => "nonlinear",
+    }
+}
+
+/// What the result of run `spec` on the model `model_hash` was computed from: its run key.
+pub fn run_provenance(model_hash: &str, spec: &RunSpec) -> Provenance {
+    Provenance {
+        code_version: code_version(),
+        model_hash: model_hash.to_string(),
+        request_hash: new_run(model_hash, spec).key,
+    }
+}
+
+/// SHA-256 of a document with its model given by content hash, so that the same request reads
+/// the same whether its model came inline, by path (CLI) or by stored id (API).
+fn document_hash<T: Serialize>(document: &T) -> String {
+    sha256_hex(
+        serde_json::to_string(document)
+            .unwrap_or_default()
+            .as_bytes(),
+    )
+}
+
+/// What an analysis result was computed from (the CLI's `flexloads run`).
+pub fn analysis_provenance(request: &AnalysisRequest, model_hash: &str) -> Provenance {
+    let by_hash = AnalysisRequest {
+        model: ModelSource::Path(model_hash.to_string()),
+        ..request.clone()
+    };
+    Provenance {
+        code_version: code_version(),
+        model_hash: model_hash.to_string(),
+        request_hash: document_hash(&by_hash),
+    }
+}
+
+/// What a study's results were computed from (the CLI and the service alike).
+pub fn study_provenance(study: &StudyDefinition, model_hash: &str) -> Provenance {
+    let by_hash = StudyDefinition {
+        model: ModelSource::Path(model_hash.to_string()),
+        ..study.clone()
+    };
+    Provenance {
+        code_version: code_version(),
+        model_hash: model_hash.to_string(),
+        request_hash: document_hash(&by_hash),
     }
 }

@@ -1,39 +1,28 @@
 //! The last step of a study run through the queue: when every run has finished, the plan is
 //! expanded again from the stored definition and baseline (deterministic, so analysis indices
-//! match the ones enqueued) and the peaks become sensitivities, errors and verdicts.
+//! match the ones enqueued) and the peaks of each monitored quantity become sensitivities,
+//! errors and verdicts. Stored results are read leniently ([`RunPeaks`]): those stored before a
+//! field existed still serve every quantity they hold.
 
 use std::collections::BTreeMap;
 
-use serde::Deserialize;
-
-use super::study_runner::root_station;
+use super::run_spec::study_provenance;
+use super::study_runner::monitored_peaks;
+use crate::analysis::RunPeaks;
 use crate::model::StickModel;
-use crate::store::{RunStatus, StudyRunState};
-use crate::study::{PeakPair, StudyDefinition, StudyResults, evaluate, plan};
+use crate::store::{RunStatus, StudyRunState, sha256_hex};
+use crate::study::{StudyDefinition, StudyResults, evaluate_monitored, plan};
 
 /// How a study ended.
 #[derive(Debug, Clone, PartialEq)]
 pub enum StudyOutcome {
     Completed {
-        /// The wing-root station the sensitivities are about.
+        /// The station or tip of the headline monitored quantity.
         station: String,
         results: StudyResults,
     },
     /// With the stated reason (failed runs, or peaks that cannot be evaluated).
     Failed(String),
-}
-
-/// The part of a stored run result the study needs.
-#[derive(Debug, Deserialize)]
-struct StoredResult {
-    stations: Vec<StoredStation>,
-}
-
-#[derive(Debug, Deserialize)]
-struct StoredStation {
-    station: String,
-    max: f64,
-    min: f64,
 }
 
 /// Evaluates a study whose runs have all finished.
@@ -64,34 +53,25 @@ pub fn finish_study(definition: &str, baseline: &str, runs: &[StudyRunState]) ->
         Ok(p) => p,
         Err(e) => return StudyOutcome::Failed(format!("plan: {e}")),
     };
-    let names: Vec<String> = model
-        .monitoring_stations
-        .iter()
-        .map(|s| s.name.clone())
-        .collect();
-    let Some(station) = root_station(&names) else {
-        return StudyOutcome::Failed("the model has no monitoring station".into());
-    };
+    let station = planned
+        .monitors
+        .first()
+        .map(|m| m.location().to_string())
+        .unwrap_or_default();
     let mut peaks = BTreeMap::new();
     for r in runs {
-        let parsed: Result<StoredResult, _> =
-            serde_json::from_str(r.result.as_deref().unwrap_or(""));
+        let parsed: Result<RunPeaks, _> = serde_json::from_str(r.result.as_deref().unwrap_or(""));
         let Ok(result) = parsed else {
             return StudyOutcome::Failed(format!("run {}: unreadable result", r.run_id));
         };
-        let Some(s) = result.stations.iter().find(|s| s.station == station) else {
-            return StudyOutcome::Failed(format!("run {}: no station {station}", r.run_id));
+        let pairs = match monitored_peaks(&result.stations, &result.tips, &planned.monitors) {
+            Ok(p) => p,
+            Err(e) => return StudyOutcome::Failed(format!("run {}: {e}", r.run_id)),
         };
         let Ok(index) = usize::try_from(r.analysis_index) else {
             return StudyOutcome::Failed(format!("run {}: bad analysis index", r.run_id));
         };
-        peaks.insert(
-            index,
-            PeakPair {
-                max: s.max,
-                min: s.min,
-            },
-        );
+        peaks.insert(index, pairs);
     }
     if peaks.len() != planned.analyses.len() {
         return StudyOutcome::Failed(format!(
@@ -100,8 +80,11 @@ pub fn finish_study(definition: &str, baseline: &str, runs: &[StudyRunState]) ->
             planned.analyses.len()
         ));
     }
-    match evaluate(&planned, &peaks) {
-        Ok(results) => StudyOutcome::Completed { station, results },
+    match evaluate_monitored(&planned, &peaks) {
+        Ok(mut results) => {
+            results.inputs = Some(study_provenance(&study, &sha256_hex(baseline.as_bytes())));
+            StudyOutcome::Completed { station, results }
+        }
         Err(e) => StudyOutcome::Failed(format!("evaluation: {e}")),
     }
 }

@@ -1,6 +1,7 @@
 //! Runs a planned study on the local compute threads: one task per design point (the model,
 //! its aeroelastic set-up and trims are shared by that point's analyses), then evaluates the
-//! sensitivities and verdicts from the peaks of the wing root bending moment.
+//! sensitivities and verdicts from the peaks of the monitored quantities (the wing root bending
+//! moment by default), read from each run's [`RunResult`] as the service reads its stored ones.
 
 use std::collections::BTreeMap;
 use std::time::Instant;
@@ -9,11 +10,11 @@ use serde::Serialize;
 
 use super::local_pool::run_parallel;
 use crate::analysis::{
-    AeroelasticModel, FlightPoint, GustRunOptions, STANDARD_GRAVITY, TrimOptions, VlmCache,
-    gust_response, trim,
+    AeroelasticModel, FlightPoint, GustRunOptions, RunResult, STANDARD_GRAVITY, StationResult,
+    TipResult, VlmCache, gust_response, peaks_of, trim,
 };
 use crate::structure::Kinematics;
-use crate::study::{PeakPair, PeaksError, StudyPlan, StudyResults, evaluate};
+use crate::study::{Monitor, PeakPair, PeaksError, StudyPlan, StudyResults, evaluate_monitored};
 
 /// One analysis that could not be completed, with its stated reason.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -26,10 +27,12 @@ pub struct AnalysisFailure {
 /// The outcome of running a study.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct StudyRun {
-    /// The monitoring station whose out-of-plane bending moment the study is about.
+    /// The station or tip of the headline monitored quantity.
     pub station: String,
-    /// Peaks of every analysis that completed.
-    pub peaks: BTreeMap<usize, PeakPair>,
+    /// The monitored quantities, the headline first.
+    pub monitors: Vec<Monitor>,
+    /// Peaks of every analysis that completed, one pair per monitored quantity.
+    pub peaks: BTreeMap<usize, Vec<PeakPair>>,
     pub failures: Vec<AnalysisFailure>,
     pub wall_time_s: f64,
     pub threads: usize,
@@ -44,40 +47,17 @@ pub enum StudyRunError {
     Peaks(#[from] PeaksError),
 }
 
-/// The wing-root station of a model: `wing_root_right` if present, else the first station whose
-/// name starts with `wing_root`, else the first station.
-pub(crate) fn root_station(names: &[String]) -> Option<String> {
-    names
-        .iter()
-        .find(|n| *n == "wing_root_right")
-        .or_else(|| names.iter().find(|n| n.starts_with("wing_root")))
-        .or_else(|| names.first())
-        .cloned()
-}
-
 /// Runs every unique analysis of `plan` on `threads` threads; `progress(done, total)` counts
 /// design points.
 pub fn run_study(plan: &StudyPlan, threads: usize, progress: impl FnMut(usize, usize)) -> StudyRun {
     let start = Instant::now();
     let tasks: Vec<usize> = (0..plan.design_points.len()).collect();
-    let station_name = plan
-        .models
-        .first()
-        .and_then(|m| {
-            root_station(
-                &m.monitoring_stations
-                    .iter()
-                    .map(|s| s.name.clone())
-                    .collect::<Vec<_>>(),
-            )
-        })
-        .unwrap_or_else(|| "wing_root_right".into());
     // Design points that move no lifting surface share one vortex-lattice solution.
     let vlm = VlmCache::default();
     let outcomes = run_parallel(
         &tasks,
         threads,
-        |&dp| run_design_point(plan, dp, &station_name, &vlm),
+        |&dp| run_design_point(plan, dp, &vlm),
         progress,
     );
     let mut peaks = BTreeMap::new();
@@ -97,7 +77,12 @@ pub fn run_study(plan: &StudyPlan, threads: usize, progress: impl FnMut(usize, u
         }
     }
     StudyRun {
-        station: station_name,
+        station: plan
+            .monitors
+            .first()
+            .map(|m| m.location().to_string())
+            .unwrap_or_default(),
+        monitors: plan.monitors.clone(),
         peaks,
         failures,
         wall_time_s: start.elapsed().as_secs_f64(),
@@ -110,16 +95,16 @@ pub fn study_results(plan: &StudyPlan, run: &StudyRun) -> Result<StudyResults, S
     if !run.failures.is_empty() {
         return Err(StudyRunError::Failed(run.failures.clone()));
     }
-    Ok(evaluate(plan, &run.peaks)?)
+    Ok(evaluate_monitored(plan, &run.peaks)?)
 }
 
-/// All analyses of one design point: (analysis index, peaks or the reason it failed).
+/// All analyses of one design point: (analysis index, peaks of every monitored quantity or the
+/// reason it failed).
 fn run_design_point(
     plan: &StudyPlan,
     dp: usize,
-    station: &str,
     vlm: &VlmCache,
-) -> Vec<(usize, Result<PeakPair, String>)> {
+) -> Vec<(usize, Result<Vec<PeakPair>, String>)> {
     let mine: Vec<usize> = (0..plan.analyses.len())
         .filter(|&a| plan.analyses[a].design_point == dp)
         .collect();
@@ -150,11 +135,13 @@ fn run_design_point(
         Ok(s) => s,
         Err(e) => return fail_all(format!("aeroelastic model: {e}")),
     };
+    let trim_options = match plan.trim.options(system.aero.strips().controls()) {
+        Ok(o) => o,
+        Err(e) => return fail_all(e.to_string()),
+    };
     let trims: Vec<Result<_, String>> = [Kinematics::Linear, Kinematics::Nonlinear]
         .iter()
-        .map(|&k| {
-            trim(&system, k, &TrimOptions::default()).map_err(|e| format!("trim ({k:?}): {e}"))
-        })
+        .map(|&k| trim(&system, k, &trim_options).map_err(|e| format!("trim ({k:?}): {e}")))
         .collect();
     let options = GustRunOptions {
         step: o.step,
@@ -165,7 +152,7 @@ fn run_design_point(
     mine.iter()
         .map(|&a| {
             let planned = &plan.analyses[a];
-            let result = (|| -> Result<PeakPair, String> {
+            let result = (|| -> Result<Vec<PeakPair>, String> {
                 let t = trims[usize::from(planned.kinematics == Kinematics::Nonlinear)]
                     .as_ref()
                     .map_err(|e| e.clone())?;
@@ -175,17 +162,29 @@ fn run_design_point(
                     .map_err(|e| format!("gust: {e}"))?;
                 let r = gust_response(&model, &system, t, encounter, &options)
                     .map_err(|e| format!("{:?}: {e}", planned.kinematics))?;
-                let p = r
-                    .peaks
-                    .iter()
-                    .find(|p| p.name == station)
-                    .ok_or_else(|| format!("no monitoring station {station}"))?;
-                Ok(PeakPair {
-                    max: p.max.value,
-                    min: p.min.value,
-                })
+                let result = RunResult::new(&t.report, &r);
+                monitored_peaks(&result.stations, &result.tips, &plan.monitors)
             })();
             (a, result)
+        })
+        .collect()
+}
+
+/// The peaks of every monitored quantity among one run's station and tip results.
+pub(crate) fn monitored_peaks(
+    stations: &[StationResult],
+    tips: &[TipResult],
+    monitors: &[Monitor],
+) -> Result<Vec<PeakPair>, String> {
+    monitors
+        .iter()
+        .map(|m| {
+            peaks_of(stations, tips, m.location(), m.quantity)
+                .map(|p| PeakPair {
+                    max: p.max,
+                    min: p.min,
+                })
+                .map_err(|e| e.to_string())
         })
         .collect()
 }

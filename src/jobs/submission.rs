@@ -255,20 +255,9 @@ pub fn check_pitch_control(
     request: &AnalysisRequest,
     model: &StickModel,
 ) -> Result<(), SubmissionError> {
-    let controls = crate::analysis::control_variables(model);
-    match &request.trim.pitch_control {
-        Some(name) if !controls.contains(name) => {
-            Err(SubmissionError::Invalid(vec![ValidationIssue {
-                path: "$.trim.pitch_control".into(),
-                code: "unknown_control_variable",
-                expected: format!(
-                    "one of the model's control variables [{}]",
-                    controls.join(", ")
-                ),
-                found: format!("\"{name}\""),
-            }]))
-        }
-        _ => Ok(()),
+    match crate::analysis::pitch_control_issue(&request.trim, model) {
+        Some(issue) => Err(SubmissionError::Invalid(vec![issue])),
+        None => Ok(()),
     }
 }
 
@@ -353,7 +342,7 @@ pub fn study_runs(
             let spec = RunSpec {
                 flight: planned.flight,
                 gust: planned.gusts[a.gust].spec,
-                trim: Default::default(),
+                trim: planned.trim.clone(),
                 options: planned.options,
                 kinematics: a.kinematics,
             };

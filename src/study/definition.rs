@@ -9,12 +9,13 @@ use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 use super::error::DeltaError;
+use super::monitor::{MonitorSpec, monitor_issues};
 use super::range::ParameterRange;
 use super::sensitivity::Grid;
 use crate::aero::{Alleviation, Cs25Gust};
 use crate::analysis::{
-    AnalysisOptions, FlightSpec, GustAxis, GustSense, GustSpec, ModelSource, flight_issues,
-    gust_issues, options_issues, schema_issue, with_id,
+    AnalysisOptions, FlightSpec, GustAxis, GustSense, GustSpec, ModelSource, TrimSpec,
+    flight_issues, gust_issues, options_issues, schema_issue, with_id,
 };
 
 /// Schema identifier of a study definition.
@@ -41,12 +42,22 @@ pub struct StudyDefinition {
     pub parameters: Vec<ParameterRange>,
     /// The flight condition of every design point.
     pub flight: FlightSpec,
+    /// The pitch trim variable of every analysis, as in an analysis request; default: the
+    /// model's first control variable in name order.
+    #[serde(default, skip_serializing_if = "TrimSpec::is_default")]
+    pub trim: TrimSpec,
     /// Explicit gusts; the paper gust up and down are two entries.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub gusts: Vec<GustSpec>,
     /// A CS-25 gradient sweep, expanded after the explicit gusts.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub cs25_sweep: Option<Cs25Sweep>,
+    /// The quantities whose peaks the sensitivities are about, the first one the headline;
+    /// default: the out-of-plane bending moment at the wing-root station (`wing_root_right`,
+    /// else the first station named `wing_root…`, else the first station).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(length(min = 1))]
+    pub monitor: Option<Vec<MonitorSpec>>,
     /// Allowable error of Δ̂ as a fraction of the baseline nonlinear peak of the same sign
     /// (0.008 = 0.8 %) [-].
     #[serde(default = "default_allowable")]
@@ -203,7 +214,8 @@ impl StudyDefinition {
     }
 
     /// Every problem of the definition that needs no model, all at once: schema, flight,
-    /// options, allowable error, each parameter's range, each gust and the CS-25 sweep.
+    /// options, allowable error, each parameter's range, each gust, the CS-25 sweep and the
+    /// monitored quantities.
     pub fn issues(&self) -> Vec<ValidationIssue> {
         let mut out: Vec<ValidationIssue> = schema_issue(&self.schema, STUDY_SCHEMA, "$.schema")
             .into_iter()
@@ -259,6 +271,7 @@ impl StudyDefinition {
                 found: "no gusts".into(),
             });
         }
+        out.extend(monitor_issues(self.monitor.as_deref()));
         out
     }
 

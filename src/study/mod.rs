@@ -8,6 +8,7 @@ mod definition;
 mod delta;
 mod error;
 mod linear;
+mod monitor;
 mod parameter;
 mod plan;
 mod range;
@@ -23,6 +24,7 @@ pub use definition::{
 pub use delta::{DeltaTemplate, DesignDelta, SectionProperty};
 pub use error::DeltaError;
 pub use linear::Linear;
+pub use monitor::{Monitor, MonitorSpec, monitor_issues, resolve_monitors, root_station};
 pub use parameter::{GenericParameter, Parameter, ParameterAxis, UnknownName, check_names, names};
 pub use plan::{
     CODE_VERSION, DesignPoint, KINEMATICS, Member, ParameterPlan, PlannedAnalysis, StudyPlan,
@@ -30,8 +32,9 @@ pub use plan::{
 };
 pub use range::{MAX_NAME_LENGTH, ParameterRange};
 pub use results::{
-    DesignPointResult, GoverningPeak, GustPeaks, ParameterResult, PeakChange, PeakPair, PeaksError,
-    RankEntry, SeriesResult, Side, StudyResults, evaluate,
+    DesignPointResult, GoverningPeak, GustPeaks, MonitorResults, ParameterResult, PeakChange,
+    PeakPair, PeaksError, RankEntry, SeriesResult, Side, StudyResults, evaluate,
+    evaluate_monitored,
 };
 pub use sensitivity::{
     Derivative, Grid, PredictionCheck, Richardson, Scheme, Verdict, check_prediction, derivative,

@@ -3,9 +3,10 @@
 //! point, and each design point × gust × kinematics is one analysis, identical analyses once.
 //!
 //! **Content keys.** An analysis is identified by FNV-1a-64 over its canonical document
-//! `{"code_version":V,"model":M,"flight":F,"gust":G,"options":O,"kinematics":K}`, each part the
-//! compact serde_json text of the crate's types (fixed field order, shortest round-trip floats),
-//! M the model *after* deltas in SI. This is a content key for reuse, not a security hash; a
+//! `{"code_version":V,"model":M,"flight":F,"gust":G,"options":O,"kinematics":K}` (and
+//! `"trim":T` last when the study names a pitch trim variable), each part the compact
+//! serde_json text of the crate's types (fixed field order, shortest round-trip floats), M the
+//! model *after* deltas in SI. This is a content key for reuse, not a security hash; a
 //! key shared by two analyses that differ (checked structurally) is reported as an error.
 
 use std::collections::BTreeMap;
@@ -16,10 +17,12 @@ use serde::Serialize;
 use super::apply::apply;
 use super::definition::{ExpandedGust, StudyDefinition, StudyError};
 use super::delta::DesignDelta;
+use super::monitor::{Monitor, resolve_monitors};
 use super::parameter::{ParameterAxis, check_names};
 use super::sensitivity::{Grid, Scheme};
 use crate::analysis::{
     ANALYSIS_SCHEMA, AnalysisOptions, AnalysisRequest, FlightSpec, KinematicsChoice, ModelSource,
+    TrimSpec, pitch_control_issue, tip_names,
 };
 use crate::model::StickModel;
 use crate::structure::Kinematics;
@@ -132,6 +135,11 @@ pub struct ParameterPlan {
 pub struct StudyPlan {
     pub code_version: &'static str,
     pub flight: FlightSpec,
+    /// The pitch trim variable of every analysis (absent: the first control variable).
+    #[serde(skip_serializing_if = "TrimSpec::is_default")]
+    pub trim: TrimSpec,
+    /// The monitored quantities, the headline first (the wing-root bending moment by default).
+    pub monitors: Vec<Monitor>,
     pub options: AnalysisOptions,
     pub allowable_error: f64,
     pub gusts: Vec<ExpandedGust>,
@@ -169,6 +177,7 @@ impl StudyPlan {
             &self.flight,
             &self.gusts[a.gust].spec,
             &self.options,
+            &self.trim,
             a.kinematics,
         )
     }
@@ -181,7 +190,7 @@ impl StudyPlan {
             model: ModelSource::Inline(Box::new(self.models[a.design_point].clone())),
             flight: self.flight,
             gust: self.gusts[a.gust].spec,
-            trim: Default::default(),
+            trim: self.trim.clone(),
             kinematics: match a.kinematics {
                 Kinematics::Linear => KinematicsChoice::Linear,
                 Kinematics::Nonlinear => KinematicsChoice::Nonlinear,
@@ -197,11 +206,12 @@ fn canonical_analysis(
     flight: &FlightSpec,
     gust: &crate::analysis::GustSpec,
     options: &AnalysisOptions,
+    trim: &TrimSpec,
     kinematics: Kinematics,
 ) -> String {
     let mut out = Vec::new();
     write_prefix(&mut out, model);
-    write_suffix(&mut out, flight, gust, options, kinematics);
+    write_suffix(&mut out, flight, gust, options, trim, kinematics);
     String::from_utf8(out).unwrap_or_default()
 }
 
@@ -217,6 +227,7 @@ fn write_suffix<W: Write>(
     flight: &FlightSpec,
     gust: &crate::analysis::GustSpec,
     options: &AnalysisOptions,
+    trim: &TrimSpec,
     kinematics: Kinematics,
 ) {
     let _ = write!(out, ",\"flight\":");
@@ -227,6 +238,11 @@ fn write_suffix<W: Write>(
     let _ = serde_json::to_writer(&mut *out, options);
     let _ = write!(out, ",\"kinematics\":");
     let _ = serde_json::to_writer(&mut *out, &kinematics);
+    // Absent by default, so the keys of studies that name no trim variable are unchanged.
+    if !trim.is_default() {
+        let _ = write!(out, ",\"trim\":");
+        let _ = serde_json::to_writer(&mut *out, trim);
+    }
     let _ = write!(out, "}}");
 }
 
@@ -234,6 +250,23 @@ fn write_suffix<W: Write>(
 /// each parameter's deltas at every grid value, shares identical models and analyses.
 pub fn plan(study: &StudyDefinition, model: &StickModel) -> Result<StudyPlan, StudyError> {
     study.check()?;
+    let mut issues: Vec<crate::model::ValidationIssue> = pitch_control_issue(&study.trim, model)
+        .into_iter()
+        .collect();
+    let monitors = resolve_monitors(study.monitor.as_deref(), model, || {
+        model
+            .clone()
+            .validate()
+            .map(|v| tip_names(&v))
+            .unwrap_or_default()
+    })
+    .unwrap_or_else(|e| {
+        issues.extend(e);
+        Vec::new()
+    });
+    if !issues.is_empty() {
+        return Err(StudyError::Invalid { issues });
+    }
     let grids = study.grids()?;
     let gusts = study.expand_gusts()?;
     let mut design_points: Vec<DesignPoint> = Vec::new();
@@ -337,6 +370,7 @@ pub fn plan(study: &StudyDefinition, model: &StickModel) -> Result<StudyPlan, St
                     &study.flight,
                     &gust.spec,
                     &study.options,
+                    &study.trim,
                     kinematics,
                 );
                 pair[slot] = match by_key.get(&key.0) {
@@ -374,6 +408,8 @@ pub fn plan(study: &StudyDefinition, model: &StickModel) -> Result<StudyPlan, St
     Ok(StudyPlan {
         code_version: CODE_VERSION,
         flight: study.flight,
+        trim: study.trim.clone(),
+        monitors,
         options: study.options,
         allowable_error: study.allowable_error,
         gusts,

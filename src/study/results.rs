@@ -1,22 +1,25 @@
 //! Study results from analysis peaks (DESIGN §8, paper §III–§V): per design point the linear and
-//! nonlinear peaks of the total wing root bending moment and Δ = M_NL − M_L; per parameter ζ at
-//! the baseline (Eq. 43/44) of Δ, M_L and M_NL, the local-linear prediction, its normalised
-//! error, the verdict against the allowable error and the ranking (paper Fig. 26).
+//! nonlinear peaks of a monitored quantity (by default the total wing root bending moment) and
+//! Δ = M_NL − M_L; per parameter ζ at the baseline (Eq. 43/44) of Δ, M_L and M_NL, the
+//! local-linear prediction, its normalised error, the verdict against the allowable error and
+//! the ranking (paper Fig. 26) — for each monitored quantity, the first one the headline.
 
 use std::collections::BTreeMap;
 
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
+use super::monitor::Monitor;
 use super::plan::StudyPlan;
 use super::sensitivity::{
     Derivative, Grid, PredictionCheck, Scheme, Verdict, check_prediction, derivative, peak_change,
     rank,
 };
+use crate::analysis::Provenance;
 use crate::structure::Kinematics;
 
-/// Positive (max) and negative (min) peak over time of the total wing root bending moment of
-/// one analysis [N m].
+/// Positive (max) and negative (min) peak over time of a monitored quantity (the total wing
+/// root bending moment by default [N·m]) of one analysis.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct PeakPair {
@@ -150,13 +153,51 @@ pub struct RankEntry {
     pub verdict: Verdict,
 }
 
-/// The results of a study.
+/// The results of one monitored quantity.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct StudyResults {
-    pub allowable_error: f64,
+pub struct MonitorResults {
+    pub monitor: Monitor,
     pub design_points: Vec<DesignPointResult>,
     pub parameters: Vec<ParameterResult>,
     pub ranking: Vec<RankEntry>,
+}
+
+/// The results of a study: those of the headline (first) monitored quantity, and of each
+/// further one.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StudyResults {
+    pub allowable_error: f64,
+    /// The headline quantity the fields below are about.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub monitor: Option<Monitor>,
+    pub design_points: Vec<DesignPointResult>,
+    pub parameters: Vec<ParameterResult>,
+    pub ranking: Vec<RankEntry>,
+    /// The second and further monitored quantities, in the study's order.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub further_monitors: Vec<MonitorResults>,
+    /// Unit of every numeric field with one, keyed by its path (`[]`: each element of an
+    /// array; a unit naming a field, such as `parameters[].unit`, is the unit that field holds).
+    pub units: BTreeMap<String, String>,
+    /// The inputs' hashes and the code version, when the caller knows them.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub inputs: Option<Provenance>,
+}
+
+impl StudyResults {
+    /// The results of monitored quantity `i` (0: the headline).
+    pub fn monitor_results(&self, i: usize) -> Option<MonitorResults> {
+        if i == 0 {
+            Some(MonitorResults {
+                monitor: self.monitor.clone()?,
+                design_points: self.design_points.clone(),
+                parameters: self.parameters.clone(),
+                ranking: self.ranking.clone(),
+            })
+        } else {
+            self.further_monitors.get(i - 1).cloned()
+        }
+    }
 }
 
 /// Why peaks cannot be turned into results.
@@ -173,11 +214,152 @@ pub enum PeaksError {
     Grid { path: String, scheme: Scheme },
 }
 
-/// Turns every analysis's peaks (keyed by analysis index in `plan`) into study results.
+impl PeaksError {
+    /// The error of monitored quantity `m` (`$.monitor[m]`, its label in the path).
+    fn about(self, m: usize, monitor: &Monitor) -> PeaksError {
+        let within = |path: String| format!("{path} ($.monitor[{m}]: {})", monitor.label());
+        match self {
+            PeaksError::ZeroBaseline { path, side } => PeaksError::ZeroBaseline {
+                path: within(path),
+                side,
+            },
+            PeaksError::Grid { path, scheme } => PeaksError::Grid {
+                path: within(path),
+                scheme,
+            },
+            other => other,
+        }
+    }
+}
+
+/// Turns every analysis's peaks of the headline quantity (keyed by analysis index in `plan`)
+/// into study results.
 pub fn evaluate(
     plan: &StudyPlan,
     peaks: &BTreeMap<usize, PeakPair>,
 ) -> Result<StudyResults, PeaksError> {
+    let (design_points, parameters, ranking) = evaluate_quantity(plan, peaks)?;
+    let monitor = plan.monitors.first().cloned();
+    Ok(StudyResults {
+        allowable_error: plan.allowable_error,
+        units: study_units(monitor.as_ref().map_or("", |m| m.unit.as_str()), &[]),
+        monitor,
+        design_points,
+        parameters,
+        ranking,
+        further_monitors: Vec::new(),
+        inputs: None,
+    })
+}
+
+/// Turns every analysis's peaks of each monitored quantity (keyed by analysis index in `plan`,
+/// one pair per entry of `plan.monitors`) into study results.
+pub fn evaluate_monitored(
+    plan: &StudyPlan,
+    peaks: &BTreeMap<usize, Vec<PeakPair>>,
+) -> Result<StudyResults, PeaksError> {
+    let of = |m: usize| -> BTreeMap<usize, PeakPair> {
+        peaks
+            .iter()
+            .filter_map(|(&a, v)| v.get(m).map(|p| (a, *p)))
+            .collect()
+    };
+    let mut results = evaluate(plan, &of(0))?;
+    for (m, monitor) in plan.monitors.iter().enumerate().skip(1) {
+        let (design_points, parameters, ranking) =
+            evaluate_quantity(plan, &of(m)).map_err(|e| e.about(m, monitor))?;
+        results.further_monitors.push(MonitorResults {
+            monitor: monitor.clone(),
+            design_points,
+            parameters,
+            ranking,
+        });
+    }
+    let further: Vec<&str> = plan.monitors[1.min(plan.monitors.len())..]
+        .iter()
+        .map(|m| m.unit.as_str())
+        .collect();
+    results.units = study_units(
+        plan.monitors.first().map_or("", |m| m.unit.as_str()),
+        &further,
+    );
+    Ok(results)
+}
+
+type QuantityResults = (Vec<DesignPointResult>, Vec<ParameterResult>, Vec<RankEntry>);
+
+/// Units of a study's results: the headline quantity's unit `unit`, the further quantities'.
+fn study_units(unit: &str, further: &[&str]) -> BTreeMap<String, String> {
+    let mut u = BTreeMap::new();
+    u.insert("allowable_error".into(), "-".into());
+    let mut quantity = |prefix: &str, unit: &str| {
+        for s in ["positive", "negative"] {
+            for k in ["linear", "nonlinear", "increment"] {
+                u.insert(format!("{prefix}design_points[].{s}.{k}"), unit.into());
+            }
+        }
+        for k in ["linear", "nonlinear", "increment"] {
+            for e in ["max", "min"] {
+                u.insert(
+                    format!("{prefix}design_points[].gusts[].{k}.{e}"),
+                    unit.into(),
+                );
+            }
+        }
+        let p = format!("{prefix}parameters[]");
+        for field in ["values[]", "adequate_range[]"] {
+            u.insert(format!("{p}.{field}"), "parameters[].unit".into());
+        }
+        for field in ["max_error", "peak_change"] {
+            u.insert(format!("{p}.{field}"), "-".into());
+        }
+        for series in ["positive", "negative", "per_gust[]"] {
+            let s = format!("{p}.{series}");
+            for k in ["linear[]", "nonlinear[]", "increment[]", "normaliser"] {
+                u.insert(format!("{s}.{k}"), unit.into());
+            }
+            for z in ["zeta", "zeta_linear", "zeta_nonlinear"] {
+                for f in [
+                    "value",
+                    "richardson.coarse",
+                    "richardson.correction",
+                    "richardson.extrapolated",
+                ] {
+                    u.insert(
+                        format!("{s}.{z}.{f}"),
+                        format!("{unit}/(parameters[].unit)"),
+                    );
+                }
+                u.insert(format!("{s}.{z}.step"), "parameters[].unit".into());
+            }
+            u.insert(format!("{s}.check.prediction[]"), unit.into());
+            u.insert(
+                format!("{s}.check.adequate_range[]"),
+                "parameters[].unit".into(),
+            );
+            for f in ["check.error[]", "check.max_error"] {
+                u.insert(format!("{s}.{f}"), "-".into());
+            }
+            for k in ["linear", "nonlinear", "increment"] {
+                u.insert(format!("{s}.peak_change.{k}"), "-".into());
+            }
+        }
+        for field in ["max_error", "peak_change"] {
+            u.insert(format!("{prefix}ranking[].{field}"), "-".into());
+        }
+    };
+    quantity("", unit);
+    for (i, f) in further.iter().enumerate() {
+        quantity(&format!("further_monitors[{i}]."), f);
+    }
+    u
+}
+
+/// The design points, parameter results and ranking of one quantity's peaks.
+fn evaluate_quantity(
+    plan: &StudyPlan,
+    peaks: &BTreeMap<usize, PeakPair>,
+) -> Result<QuantityResults, PeaksError> {
     let peak = |analysis: usize| -> Result<PeakPair, PeaksError> {
         let p = *peaks
             .get(&analysis)
@@ -290,12 +472,7 @@ pub fn evaluate(
             }
         })
         .collect();
-    Ok(StudyResults {
-        allowable_error: allowable,
-        design_points,
-        parameters,
-        ranking,
-    })
+    Ok((design_points, parameters, ranking))
 }
 
 /// The envelope of one sign over gusts; ties keep the first gust.
