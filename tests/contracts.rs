@@ -367,6 +367,11 @@ fn documents(format: &str) -> Vec<Value> {
     if format == "study" {
         let mut more = first.clone();
         more["cs25_sweep"] = json!({ "gradients": 3, "altitude": 0.0, "alleviation_factor": 1.0 });
+        more["monitor"] = json!([
+            { "station": "wing_root_right", "quantity": "torsion" },
+            { "tip": "wing_right_tip", "quantity": "tip_deflection" }
+        ]);
+        more["trim"] = json!({ "pitch_control": "htp_incidence" });
         let x = json!({ "a": 0, "b": 1 });
         more["parameters"]
             .as_array_mut()

@@ -51,6 +51,10 @@ fn extremes(values: &[f64]) -> (f64, f64) {
 }
 
 fn close(a: f64, b: f64, what: &str) {
+    eprintln!(
+        "{what}: study {a:e}, analysis {b:e}, difference {:e}",
+        a - b
+    );
     assert!(
         (a - b).abs() <= 1e-9 * b.abs().max(1e-30),
         "{what}: study {a:e}, analysis {b:e}"
