@@ -218,6 +218,7 @@ fn result_times_lie_on_the_step_grid_and_round_off_loads_read_zero() {
     let mut request = planned.request(0);
     request.kinematics = KinematicsChoice::Both;
     let (result, histories) = run_analysis(&request, &design).expect("runs");
+    assert_eq!(result.units["nonlinear_increment[].max"], "N·m");
     for (run, h) in result.runs.iter().zip(&histories) {
         for (i, t) in h.times.iter().enumerate() {
             assert_eq!(*t, i as f64 / 200.0, "time {i}");

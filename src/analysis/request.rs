@@ -297,6 +297,9 @@ pub struct AnalysisResult {
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub nonlinear_increment: Vec<Increment>,
     pub assumptions: Vec<&'static str>,
+    /// Unit of every numeric field with one outside `runs` (each run states its own), keyed by
+    /// its path (`[]`: each element of an array).
+    pub units: std::collections::BTreeMap<String, &'static str>,
 }
 
 /// Why an analysis failed.
@@ -401,6 +404,10 @@ pub fn run_analysis(
                 "linear runs: the nonlinear model linearised about the jig at the trimmed attitude and HTP setting",
                 "Küssner lag states driven linearly by the gust velocity normal to the local relative wind",
             ],
+            units: ["one_g", "max", "min"]
+                .into_iter()
+                .map(|f| (format!("nonlinear_increment[].{f}"), "N·m"))
+                .collect(),
         },
         histories,
     ))

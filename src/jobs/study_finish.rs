@@ -19,7 +19,7 @@ pub enum StudyOutcome {
     Completed {
         /// The station or tip of the headline monitored quantity.
         station: String,
-        results: StudyResults,
+        results: Box<StudyResults>,
     },
     /// With the stated reason (failed runs, or peaks that cannot be evaluated).
     Failed(String),
@@ -83,7 +83,10 @@ pub fn finish_study(definition: &str, baseline: &str, runs: &[StudyRunState]) ->
     match evaluate_monitored(&planned, &peaks) {
         Ok(mut results) => {
             results.inputs = Some(study_provenance(&study, &sha256_hex(baseline.as_bytes())));
-            StudyOutcome::Completed { station, results }
+            StudyOutcome::Completed {
+                station,
+                results: Box::new(results),
+            }
         }
         Err(e) => StudyOutcome::Failed(format!("evaluation: {e}")),
     }
