@@ -9,6 +9,7 @@ mod delta;
 mod error;
 mod geometry;
 mod linear;
+mod monitor;
 mod parameter;
 mod plan;
 mod range;
@@ -26,6 +27,7 @@ pub use delta::{DeltaTemplate, DesignDelta, SectionProperty, SizeExponents, Size
 pub use error::DeltaError;
 pub use geometry::{MAX_ANGLE_DEG, MAX_SCALE};
 pub use linear::Linear;
+pub use monitor::{Monitor, MonitorSpec, monitor_issues, resolve_monitors, root_station};
 pub use parameter::{GenericParameter, Parameter, ParameterAxis, UnknownName, check_names, names};
 pub use plan::{
     CODE_VERSION, DesignPoint, KINEMATICS, Member, ParameterPlan, PlannedAnalysis, StudyPlan,
@@ -33,8 +35,9 @@ pub use plan::{
 };
 pub use range::{MAX_NAME_LENGTH, ParameterRange};
 pub use results::{
-    DesignPointResult, GoverningPeak, GustPeaks, ParameterResult, PeakChange, PeakPair, PeaksError,
-    RankEntry, SeriesResult, Side, StudyResults, evaluate,
+    DesignPointResult, GoverningPeak, GustPeaks, MonitorResults, ParameterResult, PeakChange,
+    PeakPair, PeaksError, RankEntry, SeriesResult, Side, StudyResults, evaluate,
+    evaluate_monitored,
 };
 pub use sensitivity::{
     Derivative, Grid, PredictionCheck, Richardson, Scheme, Verdict, check_prediction, derivative,
