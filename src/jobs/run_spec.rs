@@ -8,9 +8,9 @@ use crate::analysis::{
     AnalysisOptions, AnalysisRequest, FlightSpec, GustSpec, ModelSource, Provenance, TrimSpec,
     code_version,
 };
+use crate::kinematics::Kinematics;
 use crate::model::StickModel;
 use crate::store::{NewRun, sha256_hex};
-use crate::kinematics::Kinematics;
 use crate::study::{CODE_VERSION, StudyDefinition};
 
 /// The specification a worker reads from the queue (the model travels by hash).
