@@ -13,7 +13,7 @@ use serde::Serialize;
 use super::aero_forcing::AeroForcing;
 use super::aeroelastic::AeroelasticModel;
 use super::flight_motion::{MotionRecorder, RigidBodyHistory, TipDeflectionHistory};
-use super::result_numbers::on_step_grid;
+use super::result_numbers::{NOISE_FLOOR_RELATIVE, NoiseFloor, on_step_grid};
 use super::trim::{MAX_TRIM_INCIDENCE_DEG, TrimState};
 use crate::aero::GustEncounter;
 use crate::model::ValidatedModel;
@@ -398,4 +398,33 @@ pub fn extremes(values: &[f64], times: &[f64]) -> (f64, Peak, Peak) {
         }
     }
     (first, max, min)
+}
+
+impl GustResponse {
+    /// The floors of one run: the relative floor times the largest magnitude of each kind.
+    pub fn noise_floor(&self) -> NoiseFloor {
+        let r = self;
+        let moment = largest(
+            r.stations
+                .iter()
+                .flat_map(|s| [&s.bending_moment, &s.in_plane_moment, &s.torsion].into_iter()),
+        );
+        let shear = largest(r.stations.iter().map(|s| &s.shear));
+        let tip = largest(r.tips.iter().map(|t| &t.deflection));
+        NoiseFloor {
+            relative: NOISE_FLOOR_RELATIVE,
+            moment: NOISE_FLOOR_RELATIVE * moment,
+            shear: NOISE_FLOOR_RELATIVE * shear,
+            tip_deflection: NOISE_FLOOR_RELATIVE * tip,
+        }
+    }
+}
+
+/// The largest finite magnitude of a set of histories.
+fn largest<'a>(series: impl Iterator<Item = &'a Vec<f64>>) -> f64 {
+    series
+        .flat_map(|v| v.iter())
+        .map(|x| x.abs())
+        .filter(|x| x.is_finite())
+        .fold(0.0_f64, f64::max)
 }

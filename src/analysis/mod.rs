@@ -14,6 +14,7 @@ mod run_result;
 mod steady_aero;
 mod step_check;
 mod trim;
+mod trim_error;
 mod trim_report;
 mod trim_step;
 mod trim_tangent;

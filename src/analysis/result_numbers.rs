@@ -13,8 +13,6 @@
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
-use super::gust_response::GustResponse;
-
 /// Relative noise floor of a run's loads: the Newton force tolerance of the time integration.
 pub const NOISE_FLOOR_RELATIVE: f64 = 1e-8;
 
@@ -32,34 +30,6 @@ pub struct NoiseFloor {
     pub shear: f64,
     /// Floor of the tip deflections [m].
     pub tip_deflection: f64,
-}
-
-impl NoiseFloor {
-    /// The floors of one run: the relative floor times the largest magnitude of each kind.
-    pub fn of(r: &GustResponse) -> NoiseFloor {
-        let moment = largest(
-            r.stations
-                .iter()
-                .flat_map(|s| [&s.bending_moment, &s.in_plane_moment, &s.torsion].into_iter()),
-        );
-        let shear = largest(r.stations.iter().map(|s| &s.shear));
-        let tip = largest(r.tips.iter().map(|t| &t.deflection));
-        NoiseFloor {
-            relative: NOISE_FLOOR_RELATIVE,
-            moment: NOISE_FLOOR_RELATIVE * moment,
-            shear: NOISE_FLOOR_RELATIVE * shear,
-            tip_deflection: NOISE_FLOOR_RELATIVE * tip,
-        }
-    }
-}
-
-/// The largest finite magnitude of a set of histories.
-fn largest<'a>(series: impl Iterator<Item = &'a Vec<f64>>) -> f64 {
-    series
-        .flat_map(|v| v.iter())
-        .map(|x| x.abs())
-        .filter(|x| x.is_finite())
-        .fold(0.0_f64, f64::max)
 }
 
 /// `time` on the grid of step `step`: n·h with n = round(t/h), as the double nearest to the

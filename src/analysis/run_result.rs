@@ -236,7 +236,7 @@ pub struct RunResult {
 impl RunResult {
     /// The peaks and diagnostics of a completed gust run from its trim.
     pub fn new(trim: &TrimReport, response: &GustResponse) -> RunResult {
-        let floor = NoiseFloor::of(response);
+        let floor = response.noise_floor();
         let times = &response.times;
         RunResult {
             kinematics: response.kinematics,

@@ -6,7 +6,7 @@
 use nalgebra::Vector3;
 
 use super::aeroelastic::AeroelasticModel;
-use super::trim::TrimError;
+use super::trim_error::TrimError;
 use super::trim_tangent::StripColouring;
 use crate::structure::{
     Configuration, DynamicState, IterationCoefficients, Kinematics, LoadCase, NonlinearStructure,
