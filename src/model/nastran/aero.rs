@@ -7,8 +7,8 @@ use super::aero_cards::{AeroCards, Aesurf, Panel};
 use super::components::IdItem;
 use super::coord::{add, dot, scale, sub};
 use super::error::Warning;
+use super::import_error::ImportError;
 use super::model::StructuralModel;
-use super::stick::ImportError;
 use super::surfaces::{Context, build};
 use crate::model::{Airfoil, ComponentKind, LiftingSurface};
 

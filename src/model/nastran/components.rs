@@ -3,9 +3,9 @@
 
 use std::collections::{BTreeMap, BTreeSet};
 
+use super::import_error::ImportError;
 pub use super::mapping::{ComponentMap, IdItem, MappedComponent};
 use super::model::StructuralModel;
-use super::stick::ImportError;
 use crate::model::{Airfoil, ComponentKind};
 
 /// A component as the conversion plans it.

@@ -7,16 +7,15 @@
 use std::collections::{BTreeMap, BTreeSet};
 
 use super::bulk_writer::{Entry, Value};
+pub use super::export_ids::ExportError;
+use super::export_ids::{Ids, MAX_ID, comment, unsupported};
 use super::mapping::{ComponentMap, IdItem, MappedComponent, SectionExtras};
-use crate::model::{ModelError, Section, StickModel, ValidatedModel};
+use crate::model::{Section, StickModel, ValidatedModel};
 
 /// Young's and shear modulus of the MAT1 of a section without a thin-walled box [Pa]: any
 /// pair gives the same E·A, G·J, E·I; these make the PBAR areas those of an aluminium beam.
 const NOMINAL_E: f64 = 7.0e10;
 const NOMINAL_G: f64 = 2.7e10;
-/// Nastran IDs are below 10⁸ (QRG, GRID and element entries).
-pub(crate) const MAX_ID: i64 = 99_999_999;
-
 /// The bulk data and the mapping document that, read together, give the model back.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Exported {
@@ -25,35 +24,6 @@ pub struct Exported {
     pub bulk: String,
     /// The `--components` document of the import.
     pub mapping: ComponentMap,
-}
-
-/// Why a model cannot be written.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum ExportError {
-    #[error(transparent)]
-    Model(#[from] ModelError),
-    /// Something the cards cannot express (JSON path of the model and why).
-    #[error("{path}: {message}")]
-    Unsupported { path: String, message: String },
-}
-
-pub(crate) fn unsupported(path: String, message: impl Into<String>) -> ExportError {
-    ExportError::Unsupported {
-        path,
-        message: message.into(),
-    }
-}
-
-/// The Nastran IDs of everything the structure cards number.
-pub(crate) struct Ids {
-    /// GRID ID per flat node.
-    pub grid: Vec<i64>,
-    /// CBAR ID per flat element.
-    pub cbar: Vec<i64>,
-    /// CONM2 ID per (component, local mass).
-    pub conm2: Vec<Vec<i64>>,
-    /// First ID above every GRID and element ID (aerodynamic boxes start there).
-    pub above: i64,
 }
 
 /// Writes `model` (validated first, in SI) as bulk data and a mapping document.
@@ -188,14 +158,6 @@ fn header(m: &StickModel) -> String {
         out.push_str(&format!("$ {line}\n"));
     }
     out
-}
-
-/// A comment line (written through the card list so that it stays in place).
-pub(crate) fn comment(text: &str) -> Entry {
-    Entry {
-        name: "$",
-        fields: vec![Value::Text(text.to_string())],
-    }
 }
 
 fn blank_if_zero(x: f64) -> Value {

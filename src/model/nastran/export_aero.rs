@@ -6,7 +6,7 @@
 use std::collections::BTreeSet;
 
 use super::bulk_writer::{Entry, Value, as_written, is_name};
-use super::export::{ExportError, comment, unsupported};
+use super::export_ids::{ExportError, comment, unsupported};
 use super::mapping::{ComponentMap, MappedStation, MappedSurface};
 use crate::model::{Airfoil, LiftingSurface, ValidatedModel};
 
@@ -169,7 +169,7 @@ pub(crate) fn write(
             });
         }
     }
-    if eid > super::export::MAX_ID {
+    if eid > super::export_ids::MAX_ID {
         return Err(unsupported(
             "$.components".into(),
             format!("aerodynamic box IDs reach {eid}, beyond Nastran's 10⁸"),

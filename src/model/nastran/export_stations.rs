@@ -6,7 +6,7 @@
 use std::collections::{BTreeMap, BTreeSet, VecDeque};
 
 use super::bulk_writer::{Entry, Value, is_name};
-use super::export::{ExportError, Ids, comment, unsupported};
+use super::export_ids::{ExportError, Ids, comment, unsupported};
 use super::mapping::ComponentMap;
 use crate::model::ValidatedModel;
 

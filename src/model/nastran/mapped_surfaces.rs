@@ -10,9 +10,9 @@ use super::aero::warning;
 use super::aero_cards::{AeroCards, Aesurf, Panel};
 use super::coord::{add, dot, scale, sub};
 use super::error::Warning;
+use super::import_error::ImportError;
 use super::mapping::{ComponentMap, MappedSurface};
 use super::model::StructuralModel;
-use super::stick::ImportError;
 use crate::model::{AeroStation, Airfoil, ControlSurface, LiftingSurface};
 
 type P3 = [f64; 3];

@@ -9,7 +9,7 @@ use std::collections::BTreeMap;
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
-use super::stick::ImportError;
+use super::import_error::ImportError;
 use crate::model::{Airfoil, ComponentKind, ThinWalledBox};
 
 /// The mapping document: which grids (and CAERO1 panels) form which named component.

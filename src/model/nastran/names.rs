@@ -5,9 +5,9 @@
 use std::collections::BTreeMap;
 
 use super::components::Planned;
+use super::import_error::ImportError;
 use super::mapping::ComponentMap;
 use super::model::StructuralModel;
-use super::stick::ImportError;
 use crate::model::MonitoringStation;
 
 fn mapping(path: String, message: impl Into<String>) -> ImportError {

@@ -3,6 +3,7 @@
 //! RBE2/RBAR → rigid connections, SPC → clamps, CAERO1/AESURF → lifting surfaces, MONPNT1 →
 //! monitoring stations. Every card is converted, refused, or reported as unused.
 
+pub use super::import_error::ImportError;
 use std::collections::{BTreeMap, BTreeSet};
 
 use super::aero::{Carrier, lifting_surfaces};
@@ -68,17 +69,6 @@ const NOT_IMPORTED: [(&str, &str); 23] = [
     ("EIGRL", SOLUTION),
     ("PARAM", SOLUTION),
 ];
-
-/// Why a deck cannot become a stick model.
-#[derive(Debug, thiserror::Error)]
-pub enum ImportError {
-    /// A card that cannot be read or converted (file, line, card and why).
-    #[error(transparent)]
-    Nastran(#[from] NastranError),
-    /// A mapping document that is malformed or inconsistent with the deck.
-    #[error("components mapping {path}: {message}")]
-    Mapping { path: String, message: String },
-}
 
 /// How to convert.
 #[derive(Debug, Clone, Default, PartialEq)]

@@ -6,8 +6,8 @@
 use super::aero::{Carrier, Control, Placed, Span, warning};
 use super::coord::{dot, sub};
 use super::error::Warning;
+use super::import_error::ImportError;
 use super::model::StructuralModel;
-use super::stick::ImportError;
 use crate::model::{AeroStation, Airfoil, ControlSurface, LiftingSurface};
 
 type P3 = [f64; 3];
