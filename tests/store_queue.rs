@@ -1,6 +1,7 @@
 //! The run queue of the store on SQLite and PostgreSQL: concurrent claims never hand one run
-//! to two workers, a lease guards the result, an expired lease re-queues its run, and a run
-//! that keeps killing its workers is abandoned with a stated reason.
+//! to two workers, a lease guards the result, an expired lease re-queues its run, workers lost
+//! while running different runs fail none of them (issue 19, C), and a run that kills every
+//! worker that runs it is failed with a stated reason.
 
 mod service_support;
 
@@ -112,29 +113,59 @@ async fn queue_semantics(url: &str) {
             .is_none()
     );
 
-    // A run whose lease expires on every attempt is abandoned, not retried forever.
-    let (store, tenant) = with_runs(url, "abandon", 1).await;
-    for _ in 0..2 {
-        assert!(
-            store
-                .claim_run("dies", 1, 2)
+    // Workers that die: two runs, each worker lost while holding one of them, alternately, six
+    // times each. No run was running at three losses in a row, so none is failed, however
+    // often it was claimed; both are then completed.
+    let (store, tenant) = with_runs(url, "crashes", 2).await;
+    let mut held = Vec::new();
+    for round in 0..7 {
+        held.clear();
+        for side in ["a", "b"] {
+            let run = store
+                .claim_run(&format!("{side}{round}"), 300, 3)
                 .await
                 .expect("claim")
-                .is_some()
-        );
+                .unwrap_or_else(|| panic!("round {round}: no run for worker {side}{round}"));
+            held.push(run);
+        }
+        assert_ne!(held[0].id, held[1].id);
+        if round < 6 {
+            tokio::time::sleep(std::time::Duration::from_millis(350)).await;
+        }
+    }
+    for run in &held {
+        assert_eq!(run.attempts, 7);
+        assert!(store.complete_run(run, "{}", b"").await.expect("write"));
+        let row = store
+            .run(&tenant.id, run.id)
+            .await
+            .expect("read")
+            .expect("run");
+        assert_eq!(row.status.as_str(), "done");
+    }
+
+    // A run that kills its worker: its lease expires on three different workers in a row, with
+    // no other worker lost in between, and it is failed with that reason.
+    let (store, tenant) = with_runs(url, "poison", 1).await;
+    let mut poison = 0;
+    for w in ["a", "b", "c"] {
+        let run = store
+            .claim_run(w, 1, 3)
+            .await
+            .expect("claim")
+            .expect("a run");
+        poison = run.id;
         tokio::time::sleep(std::time::Duration::from_millis(20)).await;
     }
     assert!(
         store
-            .claim_run("dies", 1, 2)
+            .claim_run("d", 60_000, 3)
             .await
             .expect("claim")
             .is_none()
     );
-    let abandoned = store.abandon_exhausted(2).await.expect("abandon");
-    assert_eq!(abandoned.len(), 1);
     let run = store
-        .run(&tenant.id, abandoned[0])
+        .run(&tenant.id, poison)
         .await
         .expect("read")
         .expect("run");
@@ -142,7 +173,9 @@ async fn queue_semantics(url: &str) {
     assert!(
         run.error
             .as_deref()
-            .is_some_and(|e| e.contains("abandoned"))
+            .is_some_and(|e| e.contains("abandoned") && e.contains("kills its worker")),
+        "{:?}",
+        run.error
     );
 }
 

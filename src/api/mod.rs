@@ -55,6 +55,8 @@ pub struct AppState {
     pub anonymous: Option<Tenant>,
     pub metrics: Arc<Metrics>,
     pub workers: Option<Arc<WorkerStats>>,
+    /// Turns true when the server begins to shut down; event streams end on it.
+    pub shutdown: tokio::sync::watch::Receiver<bool>,
 }
 
 /// The `/v1` routes, `/health` and `/metrics`.

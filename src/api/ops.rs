@@ -57,15 +57,18 @@ pub async fn count_requests(State(s): State<AppState>, req: Request, next: Next)
     response
 }
 
+/// The longest `/health` waits for the database before it reports it down.
+const HEALTH_PING: std::time::Duration = std::time::Duration::from_secs(1);
+
 pub async fn health(State(s): State<AppState>) -> Response {
-    match s.store.ping().await {
-        Ok(()) => Json(json!({
+    match tokio::time::timeout(HEALTH_PING, s.store.ping()).await {
+        Ok(Ok(())) => Json(json!({
             "status": "ok",
             "database": s.store.backend().name(),
             "workers": s.workers.as_ref().map(|_| "running"),
         }))
         .into_response(),
-        Err(_) => ApiError::new(
+        _ => ApiError::new(
             StatusCode::SERVICE_UNAVAILABLE,
             "store_unavailable",
             "the database does not answer",

@@ -1,15 +1,21 @@
 //! Starting the service: connect the store (migrations applied), decide who may call (a
 //! loopback server may run without keys; any other address requires them), start the worker
-//! pool on plain threads, serve HTTP until SIGINT/SIGTERM, then let running runs finish.
+//! pool on plain threads, serve HTTP until SIGINT/SIGTERM. On the signal the pool stops
+//! claiming and event streams end; open requests get [`HTTP_GRACE`], the runs in hand the
+//! pool's grace, after which they are released to other workers; then the process exits.
 
 use std::net::SocketAddr;
 use std::sync::Arc;
+use std::time::Duration;
 
 use tokio::net::TcpListener;
 
 use super::{AppState, Metrics, ServiceLimits, router};
 use crate::jobs::{WorkerConfig, WorkerPool};
 use crate::store::{DEFAULT_MAX_QUEUED_RUNS, LOCAL_TENANT, Store, StoreError, redact};
+
+/// How long open requests may take to finish once a shutdown signal has arrived.
+pub const HTTP_GRACE: Duration = Duration::from_secs(5);
 
 /// How to run the server.
 #[derive(Debug, Clone)]
@@ -91,12 +97,14 @@ pub async fn serve(config: ServeConfig) -> Result<(), ServeError> {
             config.worker.clone(),
         )
     });
+    let (stopping, shutdown) = tokio::sync::watch::channel(false);
     let state = AppState {
         store: store.clone(),
         limits: config.limits,
         anonymous,
         metrics: Arc::new(Metrics::default()),
         workers: pool.as_ref().map(|p| p.stats.clone()),
+        shutdown: shutdown.clone(),
     };
     tracing::info!(
         %addr,
@@ -107,12 +115,31 @@ pub async fn serve(config: ServeConfig) -> Result<(), ServeError> {
     );
     // The line scripts and tests wait for (the port may have been chosen by the OS).
     println!("flexloads listening on http://{addr}");
-    axum::serve(listener, router(state))
-        .with_graceful_shutdown(shutdown_signal())
-        .await?;
+    let stop_claiming = pool.as_ref().map(|p| p.stop_claiming());
+    let signalled = async move {
+        shutdown_signal().await;
+        tracing::info!("shutting down: no more claims, event streams end");
+        if let Some(s) = &stop_claiming {
+            s.stop();
+        }
+        let _ = stopping.send(true);
+    };
+    let server = std::future::IntoFuture::into_future(
+        axum::serve(listener, router(state)).with_graceful_shutdown(signalled),
+    );
+    let mut signal = shutdown;
+    let overdue = async move {
+        let _ = signal.wait_for(|stopping| *stopping).await;
+        tokio::time::sleep(HTTP_GRACE).await;
+    };
+    tokio::select! {
+        served = server => served?,
+        _ = overdue => tracing::warn!("requests still open {HTTP_GRACE:?} after the signal; closed"),
+    }
     if let Some(pool) = pool {
         let _ = tokio::task::spawn_blocking(move || pool.shutdown()).await;
     }
-    store.close().await;
+    // A request cut off by the grace may still hold a connection; the exit does not wait on it.
+    let _ = tokio::time::timeout(Duration::from_secs(2), store.close()).await;
     Ok(())
 }

@@ -142,7 +142,7 @@ pub async fn list(
 }
 
 /// Progress events every half second until the study ends (`event: progress`, then
-/// `event: end`).
+/// `event: end`); the stream also ends when the server shuts down (a client reconnects).
 pub async fn events(
     State(s): State<AppState>,
     Caller(tenant): Caller,
@@ -150,9 +150,16 @@ pub async fn events(
 ) -> ApiResult<Sse<impl Stream<Item = Result<Event, Infallible>>>> {
     load(&s, &tenant.id, &id).await?;
     let stream = stream::unfold(Some((s, tenant.id, id, true)), |state| async move {
-        let (s, tenant, id, first) = state?;
+        let (mut s, tenant, id, first) = state?;
         if !first {
-            tokio::time::sleep(Duration::from_millis(500)).await;
+            let pause = tokio::time::sleep(Duration::from_millis(500));
+            tokio::select! {
+                _ = pause => {}
+                _ = s.shutdown.wait_for(|stopping| *stopping) => return None,
+            }
+        }
+        if *s.shutdown.borrow() {
+            return None;
         }
         let view = match s.store.study(&tenant, &id).await {
             Ok(Some(study)) => study_view(&s.store, &study).await.ok(),

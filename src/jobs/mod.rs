@@ -6,6 +6,7 @@
 //! work on async runtime threads.
 
 mod executor;
+mod heartbeat;
 mod local_pool;
 mod run_spec;
 mod study_finish;
@@ -23,4 +24,4 @@ pub use submission::{
     check_pitch_control, plan_study, prepare_upload, read_analysis, read_study, study_runs,
     validate_inline, validate_upload,
 };
-pub use worker::{WorkerConfig, WorkerPool, WorkerStats};
+pub use worker::{StopClaiming, WorkerConfig, WorkerPool, WorkerStats};

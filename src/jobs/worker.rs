@@ -1,9 +1,10 @@
 //! The worker pool of the service (DESIGN §9): a fixed number of plain OS threads — never the
 //! async runtime's — that claim runs from the database queue with leases, execute them, write
 //! results only while holding the lease, and finish studies whose last run they completed.
-//! A heartbeat on the runtime renews the leases of the runs in progress; a run whose worker died
-//! is claimed again when its lease expires. Any number of processes (`flexloads worker`) share
-//! one PostgreSQL queue.
+//! A heartbeat on the runtime renews the leases of the runs in progress (`heartbeat.rs`); a run
+//! whose worker died is claimed again when its lease expires. A result write that fails is
+//! retried with backoff while the lease holds, then the run is given up and released. Any
+//! number of processes (`flexloads worker`) share one PostgreSQL queue.
 
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicI64, AtomicU64, AtomicUsize, Ordering};
@@ -13,9 +14,12 @@ use std::time::{Duration, Instant};
 use tokio::runtime::Handle;
 
 use super::executor::{DesignPointCache, execute};
+use super::heartbeat::Leases;
 use super::run_spec::RunSpec;
 use super::study_finish::{StudyOutcome, finish_study};
-use crate::store::{ClaimedRun, Store, StudyStatus, encode_series, now_ms};
+use crate::store::{
+    ACQUIRE_TIMEOUT, ClaimedRun, Store, StoreError, StudyStatus, encode_series, now_ms,
+};
 
 /// How a worker pool behaves.
 #[derive(Debug, Clone, PartialEq)]
@@ -26,8 +30,11 @@ pub struct WorkerConfig {
     pub lease: Duration,
     /// Wait between claims when the queue is empty.
     pub poll: Duration,
-    /// Claims of one run before it is failed as abandoned.
-    pub max_attempts: i64,
+    /// Worker losses in a row, each while the run was running, after which the run is failed
+    /// as one that kills its worker (see `store::leases`).
+    pub max_losses: i64,
+    /// How long a stopping pool waits for the runs in hand before it releases them.
+    pub shutdown_grace: Duration,
     /// Identifies this process in the leases it holds.
     pub name: String,
 }
@@ -38,7 +45,8 @@ impl WorkerConfig {
             threads,
             lease: Duration::from_secs(30),
             poll: Duration::from_millis(200),
-            max_attempts: 3,
+            max_losses: 3,
+            shutdown_grace: Duration::from_secs(10),
             name: format!(
                 "{}-{}-{}",
                 std::env::var("HOSTNAME").unwrap_or_else(|_| "worker".into()),
@@ -62,9 +70,20 @@ pub struct WorkerStats {
     pub studies_finished: AtomicU64,
 }
 
+/// Stops a pool's claiming from anywhere (a signal handler) before it is shut down.
+#[derive(Clone)]
+pub struct StopClaiming(Arc<AtomicBool>);
+
+impl StopClaiming {
+    pub fn stop(&self) {
+        self.0.store(true, Ordering::Relaxed);
+    }
+}
+
 /// A running pool; [`WorkerPool::shutdown`] lets each thread finish its current run.
 pub struct WorkerPool {
     stop: Arc<AtomicBool>,
+    shared: Arc<Shared>,
     threads: Vec<JoinHandle<()>>,
     heartbeat: tokio::task::JoinHandle<()>,
     pub stats: Arc<WorkerStats>,
@@ -79,6 +98,7 @@ struct Shared {
     stats: Arc<WorkerStats>,
     cache: DesignPointCache,
     last_sweep_ms: AtomicI64,
+    leases: Leases,
 }
 
 impl WorkerPool {
@@ -94,6 +114,7 @@ impl WorkerPool {
             stats: stats.clone(),
             cache: DesignPointCache::new(2 * config.threads.max(1)),
             last_sweep_ms: AtomicI64::new(0),
+            leases: Leases::default(),
         });
         let threads = (0..config.threads)
             .filter_map(|i| {
@@ -105,17 +126,15 @@ impl WorkerPool {
                     .ok()
             })
             .collect();
+        // Beats until the pool is shut down, past the stop of claiming, so that the runs
+        // finishing in the grace period keep their leases.
         let heartbeat = {
-            let stop = stop.clone();
-            let name = config.name.clone();
+            let shared = shared.clone();
             let lease = config.lease;
-            let lease_ms = lease_ms(&config);
             runtime.spawn(async move {
-                while !stop.load(Ordering::Relaxed) {
+                loop {
                     tokio::time::sleep(lease / 3).await;
-                    if let Err(e) = store.renew_leases(&name, lease_ms).await {
-                        tracing::warn!("lease renewal failed: {e}");
-                    }
+                    shared.leases.beat(&store, lease, lease / 3).await;
                 }
             })
         };
@@ -126,6 +145,7 @@ impl WorkerPool {
         );
         WorkerPool {
             stop,
+            shared,
             threads,
             heartbeat,
             stats,
@@ -133,13 +153,48 @@ impl WorkerPool {
         }
     }
 
-    /// Stops claiming, waits for the runs in progress, stops the heartbeat.
+    /// A handle that stops the claiming of new runs.
+    pub fn stop_claiming(&self) -> StopClaiming {
+        StopClaiming(self.stop.clone())
+    }
+
+    /// Stops claiming, waits up to `config.shutdown_grace` for the runs in progress, releases
+    /// the ones still computing (another worker claims them at once, no loss counted) and the
+    /// given-up ones, stops the heartbeat. Call it on a blocking thread.
     pub fn shutdown(self) {
         self.stop.store(true, Ordering::Relaxed);
+        let deadline = Instant::now() + self.config.shutdown_grace;
+        let mut unfinished = 0;
         for t in self.threads {
-            let _ = t.join();
+            while !t.is_finished() && Instant::now() < deadline {
+                std::thread::sleep(Duration::from_millis(20));
+            }
+            if t.is_finished() {
+                let _ = t.join();
+            } else {
+                unfinished += 1;
+            }
         }
         self.heartbeat.abort();
+        let store = &self.shared.store;
+        for run in self.shared.leases.take_all() {
+            let released = self.shared.runtime.block_on(tokio::time::timeout(
+                ACQUIRE_TIMEOUT + Duration::from_secs(1),
+                store.release_run(&run),
+            ));
+            match released {
+                Ok(Ok(r)) => tracing::info!(run = run.id, released = r, "run handed back"),
+                Ok(Err(e)) => tracing::warn!(run = run.id, "releasing: {e}; its lease will expire"),
+                Err(_) => {
+                    tracing::warn!(run = run.id, "releasing timed out; its lease will expire")
+                }
+            }
+        }
+        tracing::info!(
+            worker = %self.config.name,
+            unfinished,
+            "worker pool stopped"
+        );
     }
 }
 
@@ -153,12 +208,14 @@ fn compute_loop(shared: &Shared) {
         let claimed =
             shared
                 .runtime
-                .block_on(shared.store.claim_run(&c.name, lease_ms(c), c.max_attempts));
+                .block_on(shared.store.claim_run(&c.name, lease_ms(c), c.max_losses));
         match claimed {
             Ok(Some(run)) => {
+                shared.leases.hold(&run, c.lease);
                 shared.stats.busy_threads.fetch_add(1, Ordering::Relaxed);
                 process(shared, &run);
                 shared.stats.busy_threads.fetch_sub(1, Ordering::Relaxed);
+                shared.leases.drop_run(run.id);
             }
             Ok(None) => {
                 sweep(shared);
@@ -195,7 +252,9 @@ fn process(shared: &Shared, run: &ClaimedRun) {
             encode_series(&output.histories),
         ) {
             (Ok(result), Ok(blob)) => {
-                let ok = rt.block_on(store.complete_run(run, &result, &blob));
+                let ok = write_within_lease(shared, run, || {
+                    rt.block_on(store.complete_run(run, &result, &blob))
+                });
                 if matches!(ok, Ok(true)) {
                     shared.stats.completed.fetch_add(1, Ordering::Relaxed);
                     let ms = u64::try_from(start.elapsed().as_millis()).unwrap_or(u64::MAX);
@@ -210,12 +269,12 @@ fn process(shared: &Shared, run: &ClaimedRun) {
                     _ => String::new(),
                 };
                 let reason = format!("the result could not be encoded: {why}");
-                rt.block_on(store.fail_run(run, &reason))
+                write_within_lease(shared, run, || rt.block_on(store.fail_run(run, &reason)))
             }
         },
         Err(reason) => {
             tracing::info!(run = run.id, %reason, "run failed");
-            let ok = rt.block_on(store.fail_run(run, &reason));
+            let ok = write_within_lease(shared, run, || rt.block_on(store.fail_run(run, &reason)));
             if matches!(ok, Ok(true)) {
                 shared.stats.failed.fetch_add(1, Ordering::Relaxed);
             }
@@ -235,8 +294,9 @@ fn process(shared: &Shared, run: &ClaimedRun) {
         Err(e) => {
             tracing::warn!(
                 run = run.id,
-                "writing the result failed: {e}; the lease will expire and the run be retried"
+                "writing the result failed within its lease: {e}; the run is given up"
             );
+            shared.leases.give_up(run);
             return;
         }
     }
@@ -247,6 +307,35 @@ fn process(shared: &Shared, run: &ClaimedRun) {
             }
         }
         Err(e) => tracing::warn!("finding the studies of run {}: {e}", run.id),
+    }
+}
+
+/// Runs `write` until the database answers, with exponential backoff, while the run's lease
+/// (as last renewed) holds; the last error once it has run out.
+fn write_within_lease(
+    shared: &Shared,
+    run: &ClaimedRun,
+    write: impl Fn() -> Result<bool, StoreError>,
+) -> Result<bool, StoreError> {
+    let mut wait = Duration::from_millis(100);
+    loop {
+        let e = match write() {
+            Ok(written) => return Ok(written),
+            Err(e) => e,
+        };
+        let holds = shared
+            .leases
+            .lease_until(run.id)
+            .is_some_and(|until| Instant::now() + wait < until);
+        if !holds {
+            return Err(e);
+        }
+        tracing::warn!(
+            run = run.id,
+            "writing the result failed: {e}; again in {wait:?}"
+        );
+        std::thread::sleep(wait);
+        wait = (wait * 2).min(shared.config.lease / 4);
     }
 }
 
@@ -265,13 +354,6 @@ fn sweep(shared: &Shared) {
         return;
     }
     let rt = &shared.runtime;
-    match rt.block_on(shared.store.abandon_exhausted(shared.config.max_attempts)) {
-        Ok(ids) if !ids.is_empty() => {
-            tracing::warn!(?ids, "runs abandoned after repeated lease expiry")
-        }
-        Ok(_) => {}
-        Err(e) => tracing::warn!("abandoning exhausted runs: {e}"),
-    }
     match rt.block_on(shared.store.open_studies()) {
         Ok(studies) => {
             for (study, tenant) in studies {

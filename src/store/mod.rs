@@ -8,6 +8,7 @@
 mod analyses;
 mod history_codec;
 mod keys;
+mod leases;
 mod migrate;
 mod models;
 mod runs;
@@ -21,8 +22,9 @@ use sqlx::any::AnyPoolOptions;
 pub use analyses::{AnalysisRow, NewAnalysis};
 pub use history_codec::{HistoryCodecError, SeriesSet, decode_series, encode_series};
 pub use keys::{ApiKeyInfo, NewApiKey, Tenant};
+pub use leases::{ClaimedRun, MAX_CLAIMS};
 pub use models::{ModelRow, StoredModel};
-pub use runs::{ClaimedRun, NewRun, RunRow, RunStatus};
+pub use runs::{NewRun, RunRow, RunStatus};
 pub use studies::{
     NewStudy, QuotaExceeded, StudyFilter, StudyProgress, StudyRow, StudyRunState, StudyStatus,
 };
@@ -33,6 +35,9 @@ pub const DEFAULT_DATABASE_URL: &str = "sqlite://flexloads.db?mode=rwc";
 pub const LOCAL_TENANT: &str = "local";
 /// Default bound on a tenant's queued and running runs.
 pub const DEFAULT_MAX_QUEUED_RUNS: i64 = 5000;
+/// How long a request waits for a database connection before it fails (503
+/// `store_unavailable`): during an outage every call fails this fast instead of hanging.
+pub const ACQUIRE_TIMEOUT: Duration = Duration::from_secs(3);
 
 /// The SQL dialect behind the pool.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -93,7 +98,7 @@ impl Store {
                 Backend::Sqlite => 4,
                 Backend::Postgres => 8,
             })
-            .acquire_timeout(Duration::from_secs(30))
+            .acquire_timeout(ACQUIRE_TIMEOUT)
             .connect(url)
             .await?;
         if backend == Backend::Sqlite {

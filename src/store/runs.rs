@@ -1,13 +1,10 @@
-//! The run queue. A run is one unique analysis of a tenant (content key `run_key`); workers
-//! claim queued runs with a lease (PostgreSQL: `FOR UPDATE SKIP LOCKED`, so any number of
-//! worker processes share the queue; SQLite serialises writers), renew it while computing, and
-//! write the result only while they still hold it — a run whose lease expired is claimed again
-//! and its result is stored exactly once.
+//! The run queue. A run is one unique analysis of a tenant (content key `run_key`), enqueued
+//! once and read back here; `leases.rs` hands runs to workers.
 
 use sqlx::AnyConnection;
 use sqlx::Row;
 
-use super::{Backend, Page, Store, StoreError, now_ms, random_hex};
+use super::{Page, Store, StoreError, now_ms};
 
 /// Where a run is in its life.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -64,18 +61,6 @@ pub struct NewRun {
     /// JSON text of the run specification (read by the worker).
     pub spec: String,
     pub kinematics: String,
-}
-
-/// A run a worker holds.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ClaimedRun {
-    pub id: i64,
-    pub tenant_id: String,
-    pub model_hash: String,
-    pub spec: String,
-    /// Proves the lease when the result is written.
-    pub lease_token: String,
-    pub attempts: i64,
 }
 
 /// A run as read back.
@@ -140,7 +125,8 @@ pub(super) async fn enqueue(
         // a run that failed in the solver would fail again and keeps its stated reason.
         sqlx::query(
             "UPDATE runs SET status = 'queued', attempts = 0, error = NULL, finished_at = NULL, \
-             lease_owner = NULL, lease_token = NULL, lease_expires_at = NULL \
+             lease_owner = NULL, lease_token = NULL, lease_expires_at = NULL, lost_owner = NULL, \
+             losses = 0, last_loss = NULL \
              WHERE tenant_id = $1 AND run_key = $2 \
              AND (status = 'cancelled' OR (status = 'failed' AND error LIKE 'abandoned:%'))",
         )
@@ -159,113 +145,6 @@ pub(super) async fn enqueue(
 }
 
 impl Store {
-    /// Claims the oldest claimable run (queued, or running with an expired lease and fewer than
-    /// `max_attempts` attempts) for `worker` with a lease of `lease_ms`.
-    pub async fn claim_run(
-        &self,
-        worker: &str,
-        lease_ms: i64,
-        max_attempts: i64,
-    ) -> Result<Option<ClaimedRun>, StoreError> {
-        let lock = match self.backend() {
-            Backend::Postgres => " FOR UPDATE SKIP LOCKED",
-            Backend::Sqlite => "",
-        };
-        let sql = format!(
-            "UPDATE runs SET status = 'running', lease_owner = $1, lease_token = $2, \
-             lease_expires_at = $3, attempts = attempts + 1, started_at = $4 \
-             WHERE id = (SELECT id FROM runs WHERE (status = 'queued' OR \
-             (status = 'running' AND lease_expires_at < $4)) AND attempts < $5 \
-             ORDER BY id LIMIT 1{lock}) \
-             RETURNING id, tenant_id, model_hash, spec, lease_token, attempts"
-        );
-        let now = now_ms();
-        let row = sqlx::query(&sql)
-            .bind(worker)
-            .bind(random_hex(16)?)
-            .bind(now + lease_ms)
-            .bind(now)
-            .bind(max_attempts)
-            .fetch_optional(self.pool())
-            .await?;
-        let Some(r) = row else { return Ok(None) };
-        Ok(Some(ClaimedRun {
-            id: r.try_get("id")?,
-            tenant_id: r.try_get("tenant_id")?,
-            model_hash: r.try_get("model_hash")?,
-            spec: r.try_get("spec")?,
-            lease_token: r.try_get("lease_token")?,
-            attempts: r.try_get("attempts")?,
-        }))
-    }
-
-    /// Extends the lease of every run `worker` holds; returns how many.
-    pub async fn renew_leases(&self, worker: &str, lease_ms: i64) -> Result<u64, StoreError> {
-        let r = sqlx::query(
-            "UPDATE runs SET lease_expires_at = $1 WHERE lease_owner = $2 AND status = 'running'",
-        )
-        .bind(now_ms() + lease_ms)
-        .bind(worker)
-        .execute(self.pool())
-        .await?;
-        Ok(r.rows_affected())
-    }
-
-    /// Stores the result of a held run; false (nothing written) if the lease was lost.
-    pub async fn complete_run(
-        &self,
-        run: &ClaimedRun,
-        result: &str,
-        histories: &[u8],
-    ) -> Result<bool, StoreError> {
-        let r = sqlx::query(
-            "UPDATE runs SET status = 'done', result = $1, histories = $2, finished_at = $3, \
-             lease_owner = NULL, lease_expires_at = NULL \
-             WHERE id = $4 AND lease_token = $5 AND status = 'running'",
-        )
-        .bind(result)
-        .bind(histories)
-        .bind(now_ms())
-        .bind(run.id)
-        .bind(&run.lease_token)
-        .execute(self.pool())
-        .await?;
-        Ok(r.rows_affected() == 1)
-    }
-
-    /// Marks a held run failed with `reason`; false if the lease was lost.
-    pub async fn fail_run(&self, run: &ClaimedRun, reason: &str) -> Result<bool, StoreError> {
-        let r = sqlx::query(
-            "UPDATE runs SET status = 'failed', error = $1, finished_at = $2, lease_owner = NULL, \
-             lease_expires_at = NULL WHERE id = $3 AND lease_token = $4 AND status = 'running'",
-        )
-        .bind(reason)
-        .bind(now_ms())
-        .bind(run.id)
-        .bind(&run.lease_token)
-        .execute(self.pool())
-        .await?;
-        Ok(r.rows_affected() == 1)
-    }
-
-    /// Fails runs whose lease expired after `max_attempts` claims (a run that kills its
-    /// workers); returns their ids.
-    pub async fn abandon_exhausted(&self, max_attempts: i64) -> Result<Vec<i64>, StoreError> {
-        let now = now_ms();
-        let rows = sqlx::query(
-            "UPDATE runs SET status = 'failed', finished_at = $1, lease_owner = NULL, \
-             error = 'abandoned: its lease expired on every attempt (the workers running it stopped)' \
-             WHERE status = 'running' AND lease_expires_at < $1 AND attempts >= $2 RETURNING id",
-        )
-        .bind(now)
-        .bind(max_attempts)
-        .fetch_all(self.pool())
-        .await?;
-        rows.iter()
-            .map(|r| r.try_get(0).map_err(StoreError::from))
-            .collect()
-    }
-
     /// Run `id` of `tenant`.
     pub async fn run(&self, tenant: &str, id: i64) -> Result<Option<RunRow>, StoreError> {
         let row = sqlx::query(&format!(

@@ -3,6 +3,9 @@
 //! check of every recorded response against `api/openapi.yaml`.
 #![allow(dead_code)]
 
+pub mod faults;
+pub mod proxy;
+
 use std::io::{BufRead, BufReader};
 use std::process::{Child, Command, Stdio};
 use std::sync::Mutex;
