@@ -135,6 +135,7 @@ paths:
               schema: { $ref: "#/components/schemas/Model" }
         "400": { $ref: "#/components/responses/Error" }
         "401": { $ref: "#/components/responses/Error" }
+        "503": { $ref: "#/components/responses/Error" }
         "413": { $ref: "#/components/responses/Error" }
         "415": { $ref: "#/components/responses/Error" }
         "422": { $ref: "#/components/responses/Error" }
@@ -152,6 +153,7 @@ paths:
               schema: { $ref: "#/components/schemas/ModelList" }
         "400": { $ref: "#/components/responses/Error" }
         "401": { $ref: "#/components/responses/Error" }
+        "503": { $ref: "#/components/responses/Error" }
   /v1/models/validate:
     post:
       tags: [models]
@@ -172,6 +174,7 @@ paths:
               schema: { $ref: "#/components/schemas/Validation" }
         "400": { $ref: "#/components/responses/Error" }
         "401": { $ref: "#/components/responses/Error" }
+        "503": { $ref: "#/components/responses/Error" }
         "413": { $ref: "#/components/responses/Error" }
         "415": { $ref: "#/components/responses/Error" }
         "422": { $ref: "#/components/responses/Error" }
@@ -187,6 +190,7 @@ paths:
             application/json:
               schema: { $ref: "#/components/schemas/Model" }
         "401": { $ref: "#/components/responses/Error" }
+        "503": { $ref: "#/components/responses/Error" }
         "404": { $ref: "#/components/responses/Error" }
   /v1/models/{id}/document:
     get:
@@ -200,6 +204,7 @@ paths:
             application/json:
               schema: { $ref: "#/components/schemas/StickModelDocument" }
         "401": { $ref: "#/components/responses/Error" }
+        "503": { $ref: "#/components/responses/Error" }
         "404": { $ref: "#/components/responses/Error" }
   /v1/analyses:
     post:
@@ -218,6 +223,7 @@ paths:
               schema: { $ref: "#/components/schemas/Analysis" }
         "400": { $ref: "#/components/responses/Error" }
         "401": { $ref: "#/components/responses/Error" }
+        "503": { $ref: "#/components/responses/Error" }
         "404": { $ref: "#/components/responses/Error" }
         "413": { $ref: "#/components/responses/Error" }
         "415": { $ref: "#/components/responses/Error" }
@@ -238,6 +244,7 @@ paths:
               schema: { $ref: "#/components/schemas/AnalysisList" }
         "400": { $ref: "#/components/responses/Error" }
         "401": { $ref: "#/components/responses/Error" }
+        "503": { $ref: "#/components/responses/Error" }
   /v1/analyses/{id}:
     get:
       tags: [analyses]
@@ -250,6 +257,7 @@ paths:
             application/json:
               schema: { $ref: "#/components/schemas/Analysis" }
         "401": { $ref: "#/components/responses/Error" }
+        "503": { $ref: "#/components/responses/Error" }
         "404": { $ref: "#/components/responses/Error" }
   /v1/analyses/{id}/histories:
     get:
@@ -267,6 +275,7 @@ paths:
               schema: { $ref: "#/components/schemas/AnalysisHistories" }
         "400": { $ref: "#/components/responses/Error" }
         "401": { $ref: "#/components/responses/Error" }
+        "503": { $ref: "#/components/responses/Error" }
         "404": { $ref: "#/components/responses/Error" }
         "409": { $ref: "#/components/responses/Error" }
   /v1/studies:
@@ -286,6 +295,7 @@ paths:
               schema: { $ref: "#/components/schemas/Study" }
         "400": { $ref: "#/components/responses/Error" }
         "401": { $ref: "#/components/responses/Error" }
+        "503": { $ref: "#/components/responses/Error" }
         "404": { $ref: "#/components/responses/Error" }
         "413": { $ref: "#/components/responses/Error" }
         "415": { $ref: "#/components/responses/Error" }
@@ -310,6 +320,7 @@ paths:
               schema: { $ref: "#/components/schemas/StudyList" }
         "400": { $ref: "#/components/responses/Error" }
         "401": { $ref: "#/components/responses/Error" }
+        "503": { $ref: "#/components/responses/Error" }
   /v1/studies/{id}:
     get:
       tags: [studies]
@@ -322,11 +333,12 @@ paths:
             application/json:
               schema: { $ref: "#/components/schemas/Study" }
         "401": { $ref: "#/components/responses/Error" }
+        "503": { $ref: "#/components/responses/Error" }
         "404": { $ref: "#/components/responses/Error" }
   /v1/studies/{id}/events:
     get:
       tags: [studies]
-      summary: "Server-sent events of progress (`event: progress`, a `Study` as data, every 0.5 s) until `event: end`."
+      summary: "Server-sent events of progress (`event: progress`, a `Study` as data, every 0.5 s) until `event: end`; the stream also ends when the server shuts down (reconnect)."
       parameters: [{ $ref: "#/components/parameters/id" }]
       responses:
         "200":
@@ -335,6 +347,7 @@ paths:
             text/event-stream:
               schema: { type: string }
         "401": { $ref: "#/components/responses/Error" }
+        "503": { $ref: "#/components/responses/Error" }
         "404": { $ref: "#/components/responses/Error" }
   /v1/studies/{id}/runs:
     get:
@@ -348,6 +361,7 @@ paths:
             application/json:
               schema: { $ref: "#/components/schemas/StudyRuns" }
         "401": { $ref: "#/components/responses/Error" }
+        "503": { $ref: "#/components/responses/Error" }
         "404": { $ref: "#/components/responses/Error" }
   /v1/studies/{id}/results:
     get:
@@ -361,6 +375,7 @@ paths:
             application/json:
               schema: { $ref: "#/components/schemas/StudyResults" }
         "401": { $ref: "#/components/responses/Error" }
+        "503": { $ref: "#/components/responses/Error" }
         "404": { $ref: "#/components/responses/Error" }
         "409": { $ref: "#/components/responses/Error" }
   /v1/studies/{id}/sensitivities:
@@ -375,6 +390,7 @@ paths:
             application/json:
               schema: { $ref: "#/components/schemas/Sensitivities" }
         "401": { $ref: "#/components/responses/Error" }
+        "503": { $ref: "#/components/responses/Error" }
         "404": { $ref: "#/components/responses/Error" }
         "409": { $ref: "#/components/responses/Error" }
   /v1/studies/{id}/cancel:
@@ -389,6 +405,7 @@ paths:
             application/json:
               schema: { $ref: "#/components/schemas/Study" }
         "401": { $ref: "#/components/responses/Error" }
+        "503": { $ref: "#/components/responses/Error" }
         "404": { $ref: "#/components/responses/Error" }
   /v1/runs:
     get:
@@ -406,6 +423,7 @@ paths:
               schema: { $ref: "#/components/schemas/RunList" }
         "400": { $ref: "#/components/responses/Error" }
         "401": { $ref: "#/components/responses/Error" }
+        "503": { $ref: "#/components/responses/Error" }
   /v1/runs/{id}:
     get:
       tags: [queries]
@@ -418,6 +436,7 @@ paths:
             application/json:
               schema: { $ref: "#/components/schemas/RunDetail" }
         "401": { $ref: "#/components/responses/Error" }
+        "503": { $ref: "#/components/responses/Error" }
         "404": { $ref: "#/components/responses/Error" }
   /v1/runs/{id}/histories:
     get:
@@ -434,6 +453,7 @@ paths:
               schema: { $ref: "#/components/schemas/StationHistory" }
         "400": { $ref: "#/components/responses/Error" }
         "401": { $ref: "#/components/responses/Error" }
+        "503": { $ref: "#/components/responses/Error" }
         "404": { $ref: "#/components/responses/Error" }
         "409": { $ref: "#/components/responses/Error" }
   /v1/aggregates/ranking:
@@ -447,6 +467,7 @@ paths:
             application/json:
               schema: { $ref: "#/components/schemas/Ranking" }
         "401": { $ref: "#/components/responses/Error" }
+        "503": { $ref: "#/components/responses/Error" }
 components:
   securitySchemes:
     apiKey:

@@ -54,6 +54,7 @@ fn twenty_worker_kills_lose_no_run() {
         next += 1;
         std::thread::sleep(Duration::from_millis(300));
     }
+    let killing = start.elapsed();
     assert_stored_exactly_once(&api, &db, &id, total);
     // Each orphaned run was claimed again after its lease expired.
     let claims = query_i64(&db, "SELECT CAST(SUM(attempts) AS BIGINT) FROM runs")[0][0];
@@ -62,5 +63,12 @@ fn twenty_worker_kills_lose_no_run() {
         "{claims} claims for {total} runs and {KILLS} orphaned ones"
     );
     assert_eq!(count_runs(&db, "failed"), 0);
+    let losses = query_i64(&db, "SELECT COUNT(*), COALESCE(MAX(losses), 0) FROM runs")[0][1];
+    eprintln!(
+        "{KILLS} kills in {:?}, study complete after {:?}: {claims} claims for {total} runs, \
+         longest loss streak {losses}",
+        killing,
+        start.elapsed()
+    );
     api.check_conformance();
 }

@@ -39,22 +39,34 @@ fn database_outage_longer_than_the_lease() {
     proxy.cut();
     let cut = Instant::now();
     let (s, health) = api.get("/health");
-    let waited = cut.elapsed();
+    let health_wait = cut.elapsed();
     assert_eq!(s, 503, "{health}");
     assert_eq!(health["error"]["code"], "store_unavailable");
-    assert!(waited < Duration::from_secs(2), "/health took {waited:?}");
+    assert!(
+        health_wait < Duration::from_secs(2),
+        "/health took {health_wait:?}"
+    );
     let t = Instant::now();
     let (s, body) = api.get(&format!("/v1/studies/{id}"));
     let waited = t.elapsed();
     assert_eq!(s, 503, "{body}");
     assert_eq!(body["error"]["code"], "store_unavailable");
     assert!(waited < Duration::from_secs(5), "a request took {waited:?}");
+    eprintln!(
+        "outage: /health 503 after {health_wait:?}, GET /v1/studies/{{id}} 503 after {waited:?}"
+    );
     std::thread::sleep(OUTAGE.saturating_sub(cut.elapsed()));
     proxy.restore();
 
+    let restored = Instant::now();
     assert_stored_exactly_once(&api, &db, &id, total);
     assert_eq!(count_runs(&db, "failed"), 0);
     assert_eq!(api.ok("/health")["status"], "ok");
+    eprintln!(
+        "outage of {OUTAGE:?}: study complete {:?} after the restore, {} claims for {total} runs",
+        restored.elapsed(),
+        query_i64(&db, "SELECT CAST(SUM(attempts) AS BIGINT) FROM runs")[0][0]
+    );
     api.check_conformance();
 }
 

@@ -111,6 +111,7 @@ fn api_restarts_lose_no_run() {
     )[0][0];
     assert_eq!(late, 0, "runs claimed after SIGTERM");
     assert!(exited < Duration::from_secs(15), "exited after {exited:?}");
+    eprintln!("SIGTERM with 2 event streams open: exit after {exited:?}");
 
     // A second server is killed outright mid-study; a third one finishes it.
     let (mut second, _) = serve(&db, &args);

@@ -281,6 +281,7 @@ fn process(shared: &Shared, run: &ClaimedRun) {
             ok
         }
     };
+    shared.leases.drop_run(run.id);
     match written {
         Ok(true) => {}
         Ok(false) => {
