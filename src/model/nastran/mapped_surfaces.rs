@@ -6,13 +6,13 @@
 
 use std::collections::{BTreeMap, BTreeSet};
 
-use super::aero::warning;
 use super::aero_cards::{AeroCards, Aesurf, Panel};
 use super::coord::{add, dot, scale, sub};
 use super::error::Warning;
 use super::import_error::ImportError;
 use super::mapping::{ComponentMap, MappedSurface};
 use super::model::StructuralModel;
+use super::panels::warning;
 use crate::model::{AeroStation, Airfoil, ControlSurface, LiftingSurface};
 
 type P3 = [f64; 3];

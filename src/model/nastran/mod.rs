@@ -33,6 +33,7 @@ mod members;
 mod model;
 mod monitoring;
 mod names;
+mod panels;
 mod pbarl;
 mod rbar;
 pub mod stick;

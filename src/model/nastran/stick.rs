@@ -6,7 +6,7 @@
 pub use super::import_error::ImportError;
 use std::collections::{BTreeMap, BTreeSet};
 
-use super::aero::{Carrier, lifting_surfaces};
+use super::aero::lifting_surfaces;
 use super::aero_cards::read_aero;
 use super::bar_ends::{bar_ends, orientation};
 pub use super::components::ComponentMap;
@@ -18,6 +18,7 @@ use super::members::{clamped, lumped_mass, rigid_links, section};
 use super::model::StructuralModel;
 use super::monitoring::{Beam, stations};
 use super::names::Names;
+use super::panels::Carrier;
 use crate::model::{
     BeamElement, Boundary, Component, Connection, ConnectionKind, Node, NodeRef,
     STICK_MODEL_SCHEMA, StickModel, UnitSystem,
@@ -224,7 +225,7 @@ pub fn import_stick_model(
         }
     } else if cards.panels.is_empty() {
         if let Some(s) = cards.surfaces.first() {
-            warnings.push(super::aero::warning(
+            warnings.push(super::panels::warning(
                 s,
                 "no CAERO1 panels: control surfaces not imported",
             ));

@@ -3,11 +3,11 @@
 //! surface wherever the planform jumps, the panels leave a gap, the control changes or its
 //! chord fraction varies.
 
-use super::aero::{Carrier, Control, Placed, Span, warning};
 use super::coord::{dot, sub};
 use super::error::Warning;
 use super::import_error::ImportError;
 use super::model::StructuralModel;
+use super::panels::{Carrier, Control, Placed, Span, warning};
 use crate::model::{AeroStation, Airfoil, ControlSurface, LiftingSurface};
 
 type P3 = [f64; 3];
@@ -225,7 +225,7 @@ fn fraction(
     mid: Section,
     on: &Context,
 ) -> Result<Option<(f64, f64)>, ImportError> {
-    let here: Vec<&super::aero::ControlBox> = c
+    let here: Vec<&super::panels::ControlBox> = c
         .boxes
         .iter()
         .filter(|b| b.span.0 < eta && eta < b.span.1)
