@@ -186,6 +186,7 @@ paths:
           content:
             application/json:
               schema: { $ref: "#/components/schemas/Model" }
+        "400": { $ref: "#/components/responses/Error" }
         "401": { $ref: "#/components/responses/Error" }
         "404": { $ref: "#/components/responses/Error" }
   /v1/models/{id}/document:
@@ -199,6 +200,7 @@ paths:
           content:
             application/json:
               schema: { $ref: "#/components/schemas/StickModelDocument" }
+        "400": { $ref: "#/components/responses/Error" }
         "401": { $ref: "#/components/responses/Error" }
         "404": { $ref: "#/components/responses/Error" }
   /v1/analyses:
@@ -249,6 +251,7 @@ paths:
           content:
             application/json:
               schema: { $ref: "#/components/schemas/Analysis" }
+        "400": { $ref: "#/components/responses/Error" }
         "401": { $ref: "#/components/responses/Error" }
         "404": { $ref: "#/components/responses/Error" }
   /v1/analyses/{id}/histories:
@@ -321,6 +324,7 @@ paths:
           content:
             application/json:
               schema: { $ref: "#/components/schemas/Study" }
+        "400": { $ref: "#/components/responses/Error" }
         "401": { $ref: "#/components/responses/Error" }
         "404": { $ref: "#/components/responses/Error" }
   /v1/studies/{id}/events:
@@ -334,6 +338,7 @@ paths:
           content:
             text/event-stream:
               schema: { type: string }
+        "400": { $ref: "#/components/responses/Error" }
         "401": { $ref: "#/components/responses/Error" }
         "404": { $ref: "#/components/responses/Error" }
   /v1/studies/{id}/runs:
@@ -347,6 +352,7 @@ paths:
           content:
             application/json:
               schema: { $ref: "#/components/schemas/StudyRuns" }
+        "400": { $ref: "#/components/responses/Error" }
         "401": { $ref: "#/components/responses/Error" }
         "404": { $ref: "#/components/responses/Error" }
   /v1/studies/{id}/results:
@@ -360,6 +366,7 @@ paths:
           content:
             application/json:
               schema: { $ref: "#/components/schemas/StudyResults" }
+        "400": { $ref: "#/components/responses/Error" }
         "401": { $ref: "#/components/responses/Error" }
         "404": { $ref: "#/components/responses/Error" }
         "409": { $ref: "#/components/responses/Error" }
@@ -374,6 +381,7 @@ paths:
           content:
             application/json:
               schema: { $ref: "#/components/schemas/Sensitivities" }
+        "400": { $ref: "#/components/responses/Error" }
         "401": { $ref: "#/components/responses/Error" }
         "404": { $ref: "#/components/responses/Error" }
         "409": { $ref: "#/components/responses/Error" }
@@ -388,6 +396,7 @@ paths:
           content:
             application/json:
               schema: { $ref: "#/components/schemas/Study" }
+        "400": { $ref: "#/components/responses/Error" }
         "401": { $ref: "#/components/responses/Error" }
         "404": { $ref: "#/components/responses/Error" }
   /v1/runs:
@@ -417,6 +426,7 @@ paths:
           content:
             application/json:
               schema: { $ref: "#/components/schemas/RunDetail" }
+        "400": { $ref: "#/components/responses/Error" }
         "401": { $ref: "#/components/responses/Error" }
         "404": { $ref: "#/components/responses/Error" }
   /v1/runs/{id}/histories:
@@ -446,6 +456,7 @@ paths:
           content:
             application/json:
               schema: { $ref: "#/components/schemas/Ranking" }
+        "400": { $ref: "#/components/responses/Error" }
         "401": { $ref: "#/components/responses/Error" }
 components:
   securitySchemes:
@@ -454,10 +465,10 @@ components:
       scheme: bearer
       description: "An API key `flx_<id>_<secret>` from `flexloads keys create`."
   parameters:
-    id: { name: id, in: path, required: true, schema: { type: string } }
+    id: { name: id, in: path, required: true, description: "An id the service issued; one that is not UTF-8 after percent-decoding or holds a control character is a 400 (invalid_path).", schema: { type: string } }
     station: { name: station, in: query, required: true, description: "A monitoring station (e.g. wing_root_right: its loads), `rigid_body` (plunge, pitch, roll, yaw and rates since the trimmed state), a lifting-surface tip (e.g. wing_right_tip: its elastic deflection from jig in the body frame), or `tail_downwash` (epsilon, the wing's downwash angle at the horizontal tail in rad).", schema: { type: string } }
     limit: { name: limit, in: query, schema: { type: integer, minimum: 1, maximum: 500, default: 50 } }
-    offset: { name: offset, in: query, schema: { type: integer, minimum: 0, default: 0 } }
+    offset: { name: offset, in: query, description: "Rows to skip; a value beyond 2^63 − 1 is a 400 (invalid_query).", schema: { type: integer, format: int64, minimum: 0, maximum: 9223372036854775807, default: 0 } }
   responses:
     Error:
       description: "An error (see `Error.code`)."

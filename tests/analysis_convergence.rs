@@ -90,8 +90,25 @@ fn step_check_reports_the_w4_criterion() {
         );
         assert_eq!(check.half_step, 0.5 * step);
         assert_eq!(check.runs.len(), 2);
+        // Δ, the quantity a study differences, is judged too (issue 19: a step check said
+        // converged while Δ moved 6 %): its change against max(|Δ|, 0.1 % of the peak).
+        let nonlinear_root = &result.runs[1].stations[0];
+        let floor = 1e-3 * nonlinear_root.max.abs().max(nonlinear_root.min.abs());
+        let delta = &result.nonlinear_increment[0];
+        let half = &check.nonlinear_increment_half_step[0];
+        let moved = (half.max - delta.max).abs() / delta.max.abs().max(floor);
+        println!(
+            "step {step}: Δ max moved {moved:.3e}; worst Δ change {:.3e}",
+            check.worst_increment_change
+        );
+        assert_eq!(check.increment_changes[0].station, delta.station);
+        assert!((check.increment_changes[0].max_change - moved).abs() <= 1e-12 * moved.max(1.0));
+        assert!(check.worst_increment_change >= moved);
         assert_eq!(check.converged, converged, "step {step}");
-        assert_eq!(check.converged, check.worst_change < 1e-3);
+        assert_eq!(
+            check.converged,
+            check.worst_change < 1e-3 && check.worst_increment_change < 1e-2
+        );
         assert_eq!(
             check.nonlinear_increment_half_step.len(),
             result.nonlinear_increment.len()

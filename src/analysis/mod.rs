@@ -44,7 +44,7 @@ pub use request_check::{
     OUT_OF_RANGE, flight_issues, gust_issues, options_issues, schema_issue, with_id,
 };
 pub use step_check::{
-    NEGLIGIBLE_LOAD, RunStepChange, STEP_TOLERANCE, StationStepChange, StepConvergence,
-    step_convergence,
+    INCREMENT_STEP_TOLERANCE, IncrementStepChange, NEGLIGIBLE_INCREMENT, NEGLIGIBLE_LOAD,
+    RunStepChange, STEP_TOLERANCE, StationStepChange, StepConvergence, step_convergence,
 };
 pub use trim::{ControlSurfaceReport, TrimError, TrimOptions, TrimReport, TrimState, trim};

@@ -166,14 +166,16 @@ impl Default for AnalysisOptions {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct FlightSpec {
-    /// Air density ρ [kg/m³].
-    #[schemars(extend("exclusiveMinimum" = 0))]
+    /// Air density ρ [kg/m³] (sea-level ISA 1.225; at most 2).
+    #[schemars(extend("exclusiveMinimum" = 0), range(max = 2.0))]
     pub density: f64,
-    /// True airspeed V [m/s].
-    #[schemars(extend("exclusiveMinimum" = 0))]
+    /// True airspeed V [m/s] (1 to 1000: flight, and about Mach 3 at sea level).
+    #[schemars(range(min = 1.0, max = 1000.0))]
     pub airspeed: f64,
-    /// Load factor n of the trimmed flight (lift = n·weight) [-].
+    /// Load factor n of the trimmed flight (lift = n·weight) [-] (|n| ≤ 10, beyond any
+    /// aircraft's envelope).
     #[serde(default = "one")]
+    #[schemars(range(min = -10.0, max = 10.0))]
     pub load_factor: f64,
 }
 

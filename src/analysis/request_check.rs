@@ -42,22 +42,39 @@ impl<'a> Issues<'a> {
     }
 }
 
-/// The flight condition at `prefix` (`$.flight`): ρ > 0, V > 0, n finite.
+/// Slowest true airspeed [m/s]: below it no aircraft flies and the reduced frequencies of the
+/// strip theory's lags (ωc/2V) and the gust's penetration time grow without bound.
+pub const MIN_AIRSPEED: f64 = 1.0;
+/// Fastest true airspeed [m/s]: about Mach 3 at sea level; the strip theory is
+/// incompressible, so this only keeps the numbers finite, it does not make them valid.
+pub const MAX_AIRSPEED: f64 = 1000.0;
+/// Densest air [kg/m³]: sea-level ISA is 1.225, the coldest surface air about 1.5.
+pub const MAX_DENSITY: f64 = 2.0;
+/// Largest |load factor| of a trim [-]: beyond any aircraft's envelope (CS-25 limit loads −1 to
+/// 2.5; aerobatic categories ±6 to 9).
+pub const MAX_LOAD_FACTOR: f64 = 10.0;
+
+/// The flight condition at `prefix` (`$.flight`): 0 < ρ ≤ 2 kg/m³, 1 ≤ V ≤ 1000 m/s, |n| ≤ 10.
 pub fn flight_issues(f: &FlightSpec, prefix: &str) -> Vec<ValidationIssue> {
     let mut i = Issues::new(prefix);
     i.number(
         ".density",
         f.density,
-        f.density > 0.0,
-        "a density > 0 [kg/m³]",
+        f.density > 0.0 && f.density <= MAX_DENSITY,
+        "a density > 0 and ≤ 2 [kg/m³]",
     );
     i.number(
         ".airspeed",
         f.airspeed,
-        f.airspeed > 0.0,
-        "a true airspeed > 0 [m/s]",
+        (MIN_AIRSPEED..=MAX_AIRSPEED).contains(&f.airspeed),
+        "a true airspeed ≥ 1 and ≤ 1000 [m/s]",
     );
-    i.number(".load_factor", f.load_factor, true, "a finite load factor");
+    i.number(
+        ".load_factor",
+        f.load_factor,
+        f.load_factor.abs() <= MAX_LOAD_FACTOR,
+        "a load factor ≥ -10 and ≤ 10 [-]",
+    );
     i.list
 }
 

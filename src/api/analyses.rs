@@ -3,7 +3,7 @@
 //! histories by station.
 
 use axum::Json;
-use axum::extract::{Path, State};
+use axum::extract::State;
 use axum::http::{StatusCode, header};
 use axum::response::IntoResponse;
 use serde::Deserialize;
@@ -11,7 +11,7 @@ use serde_json::{Value, json};
 
 use super::AppState;
 use super::error::{ApiError, ApiResult};
-use super::extract::{Caller, JsonText, QueryParams, page};
+use super::extract::{Caller, Id, JsonText, QueryParams, page};
 use super::models::{blocking, store_model};
 use crate::analysis::{AnalysisRequest, ModelSource};
 use crate::jobs::{analysis_runs, check_pitch_control, read_analysis};
@@ -180,7 +180,7 @@ fn increment(linear: &str, nonlinear: &str) -> Value {
 pub async fn get_one(
     State(s): State<AppState>,
     Caller(tenant): Caller,
-    Path(id): Path<String>,
+    Id(id): Id,
 ) -> ApiResult<Json<Value>> {
     Ok(Json(analysis_view(&s.store, &tenant.id, &id).await?))
 }
@@ -279,7 +279,7 @@ pub async fn station_histories(
 pub async fn histories(
     State(s): State<AppState>,
     Caller(tenant): Caller,
-    Path(id): Path<String>,
+    Id(id): Id,
     QueryParams(q): QueryParams<HistoryQuery>,
 ) -> ApiResult<Json<Value>> {
     let a = s

@@ -2,7 +2,7 @@
 //! stored once per content hash), validate-only, get, list, and the canonical document.
 
 use axum::Json;
-use axum::extract::{Path, State};
+use axum::extract::State;
 use axum::http::{StatusCode, header};
 use axum::response::IntoResponse;
 use serde::Deserialize;
@@ -10,7 +10,7 @@ use serde_json::{Value, json};
 
 use super::AppState;
 use super::error::{ApiError, ApiResult};
-use super::extract::{Caller, JsonText, QueryParams};
+use super::extract::{Caller, Id, JsonText, QueryParams};
 use super::nastran_upload::{NastranUpload, import_upload};
 use crate::jobs::{SubmissionError, prepare_upload, validate_upload};
 use crate::model::{StickModel, from_value, json_path, parse_json};
@@ -137,7 +137,7 @@ pub async fn validate(
 pub async fn get_one(
     State(s): State<AppState>,
     Caller(tenant): Caller,
-    Path(id): Path<String>,
+    Id(id): Id,
 ) -> ApiResult<Json<Value>> {
     let row = s
         .store
@@ -150,7 +150,7 @@ pub async fn get_one(
 pub async fn document(
     State(s): State<AppState>,
     Caller(tenant): Caller,
-    Path(id): Path<String>,
+    Id(id): Id,
 ) -> ApiResult<impl IntoResponse> {
     let row = s
         .store

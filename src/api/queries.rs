@@ -4,14 +4,14 @@
 use std::collections::BTreeMap;
 
 use axum::Json;
-use axum::extract::{Path, State};
+use axum::extract::State;
 use serde::Deserialize;
 use serde_json::{Value, json};
 
 use super::AppState;
 use super::analyses::{run_view, station_histories};
 use super::error::{ApiError, ApiResult};
-use super::extract::{Caller, QueryParams, page, status_filter};
+use super::extract::{Caller, Id, NoQuery, QueryParams, page, status_filter};
 use crate::store::{RunRow, RunStatus};
 
 #[derive(Debug, Deserialize)]
@@ -60,7 +60,7 @@ async fn load_run(s: &AppState, tenant: &str, id: &str) -> ApiResult<RunRow> {
 pub async fn run(
     State(s): State<AppState>,
     Caller(tenant): Caller,
-    Path(id): Path<String>,
+    Id(id): Id,
 ) -> ApiResult<Json<Value>> {
     let r = load_run(&s, &tenant.id, &id).await?;
     let mut v = run_view(&r);
@@ -78,7 +78,7 @@ pub struct StationQuery {
 pub async fn run_histories(
     State(s): State<AppState>,
     Caller(tenant): Caller,
-    Path(id): Path<String>,
+    Id(id): Id,
     QueryParams(q): QueryParams<StationQuery>,
 ) -> ApiResult<Json<Value>> {
     let r = load_run(&s, &tenant.id, &id).await?;
@@ -97,7 +97,11 @@ struct Tally {
 
 /// Per parameter over the tenant's completed studies: how many studies, how often a nonlinear
 /// re-analysis was required, the largest and mean prediction error; worst first.
-pub async fn ranking(State(s): State<AppState>, Caller(tenant): Caller) -> ApiResult<Json<Value>> {
+pub async fn ranking(
+    State(s): State<AppState>,
+    Caller(tenant): Caller,
+    QueryParams(NoQuery {}): QueryParams<NoQuery>,
+) -> ApiResult<Json<Value>> {
     let studies = s.store.completed_study_results(&tenant.id).await?;
     let mut by: BTreeMap<String, Tally> = BTreeMap::new();
     for (_, _, results) in &studies {

@@ -6,7 +6,7 @@ use std::convert::Infallible;
 use std::time::Duration;
 
 use axum::Json;
-use axum::extract::{Path, State};
+use axum::extract::State;
 use axum::http::{StatusCode, header};
 use axum::response::IntoResponse;
 use axum::response::sse::{Event, KeepAlive, Sse};
@@ -17,7 +17,7 @@ use serde_json::{Value, json};
 use super::AppState;
 use super::analyses::{quota_error, resolve_model, stored_model};
 use super::error::{ApiError, ApiResult};
-use super::extract::{Caller, JsonText, QueryParams, page, status_filter};
+use super::extract::{Caller, Id, JsonText, QueryParams, page, status_filter};
 use super::models::blocking;
 use crate::analysis::ModelSource;
 use crate::jobs::{read_study, study_runs};
@@ -93,7 +93,7 @@ async fn load(s: &AppState, tenant: &str, id: &str) -> ApiResult<StudyRow> {
 pub async fn get_one(
     State(s): State<AppState>,
     Caller(tenant): Caller,
-    Path(id): Path<String>,
+    Id(id): Id,
 ) -> ApiResult<Json<Value>> {
     let study = load(&s, &tenant.id, &id).await?;
     Ok(Json(study_view(&s.store, &study).await?))
@@ -146,7 +146,7 @@ pub async fn list(
 pub async fn events(
     State(s): State<AppState>,
     Caller(tenant): Caller,
-    Path(id): Path<String>,
+    Id(id): Id,
 ) -> ApiResult<Sse<impl Stream<Item = Result<Event, Infallible>>>> {
     load(&s, &tenant.id, &id).await?;
     let stream = stream::unfold(Some((s, tenant.id, id, true)), |state| async move {
@@ -181,7 +181,7 @@ pub async fn events(
 pub async fn runs(
     State(s): State<AppState>,
     Caller(tenant): Caller,
-    Path(id): Path<String>,
+    Id(id): Id,
 ) -> ApiResult<Json<Value>> {
     let study = load(&s, &tenant.id, &id).await?;
     let runs = s.store.study_runs(&study.id).await?;
@@ -222,7 +222,7 @@ async fn completed(s: &AppState, tenant: &str, id: &str) -> ApiResult<Value> {
 pub async fn results(
     State(s): State<AppState>,
     Caller(tenant): Caller,
-    Path(id): Path<String>,
+    Id(id): Id,
 ) -> ApiResult<Json<Value>> {
     let mut doc = completed(&s, &tenant.id, &id).await?;
     doc["study_id"] = json!(id);
@@ -272,7 +272,7 @@ pub fn sensitivities_of(doc: &Value) -> Value {
 pub async fn sensitivities(
     State(s): State<AppState>,
     Caller(tenant): Caller,
-    Path(id): Path<String>,
+    Id(id): Id,
 ) -> ApiResult<Json<Value>> {
     let doc = completed(&s, &tenant.id, &id).await?;
     let mut v = sensitivities_of(&doc);
@@ -283,7 +283,7 @@ pub async fn sensitivities(
 pub async fn cancel(
     State(s): State<AppState>,
     Caller(tenant): Caller,
-    Path(id): Path<String>,
+    Id(id): Id,
 ) -> ApiResult<Json<Value>> {
     match s.store.cancel_study(&tenant.id, &id).await? {
         None => Err(ApiError::not_found("study", &id)),

@@ -146,11 +146,12 @@ fn gust(only: Option<GustKinematics>, repeat: usize) -> Result<ExitCode, CliErro
             peak_root_bending_moment: peak,
         });
     }
-    println!(
+    outln!(
         "GBJ paper gust, step {} s, {:.3} s simulated, fastest and median of {repeat} runs; model set-up (structure, modes, VLM, strips) {setup_s:.3} s",
-        options.step, options.duration
+        options.step,
+        options.duration
     );
-    println!(
+    outln!(
         "{:>10} {:>9} {:>12} {:>12} {:>7} {:>12} {:>16}",
         "kinematics",
         "trim [s]",
@@ -161,7 +162,7 @@ fn gust(only: Option<GustKinematics>, repeat: usize) -> Result<ExitCode, CliErro
         "peak RBM [N·m]"
     );
     for r in &rows {
-        println!(
+        outln!(
             "{:>10} {:>9.4} {:>12.4} {:>12.4} {:>7} {:>12} {:>16.6e}",
             format!("{:?}", r.kinematics),
             r.trim_s,
@@ -243,7 +244,7 @@ fn structure(args: &BenchArgs) -> Result<ExitCode, CliError> {
             iteration_cost_per_element_ratio: per_element / base,
         });
     }
-    println!(
+    outln!(
         "{:>9} {:>6} {:>16} {:>14} {:>12} {:>18}",
         "elements",
         "DOFs",
@@ -253,7 +254,7 @@ fn structure(args: &BenchArgs) -> Result<ExitCode, CliError> {
         "cost/element ratio"
     );
     for r in &rows {
-        println!(
+        outln!(
             "{:>9} {:>6} {:>16.1} {:>14.1} {:>12.2} {:>18.3}",
             r.elements,
             r.dofs,

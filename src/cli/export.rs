@@ -79,7 +79,7 @@ pub fn run(command: &ExportCommand) -> Result<ExitCode, CliError> {
     });
     match &args.output {
         Some(path) => write(path, &exported.bulk)?,
-        None => print!("{}", exported.bulk),
+        None => out!("{}", exported.bulk),
     }
     match &mapping_path {
         Some(path) => {

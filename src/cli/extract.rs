@@ -136,7 +136,7 @@ pub fn run(args: &ExtractArgs) -> Result<ExitCode, CliError> {
     let text = serde_json::to_string_pretty(&extraction.model)? + "\n";
     match &args.output {
         Some(path) => write(path, &text)?,
-        None => print!("{text}"),
+        None => out!("{text}"),
     }
     if let Some(path) = &args.report {
         write(

@@ -115,7 +115,7 @@ pub fn run(args: &FlutterArgs) -> Result<ExitCode, CliError> {
         "nonlinear_flutter": curve,
         "sweep": sweep,
     });
-    println!("{}", serde_json::to_string_pretty(&out)?);
+    outln!("{}", serde_json::to_string_pretty(&out)?);
     Ok(ExitCode::SUCCESS)
 }
 
@@ -153,6 +153,6 @@ fn free(
         "static_instability": result.static_instability,
         "sweep": result,
     });
-    println!("{}", serde_json::to_string_pretty(&out)?);
+    outln!("{}", serde_json::to_string_pretty(&out)?);
     Ok(ExitCode::SUCCESS)
 }

@@ -42,6 +42,6 @@ pub fn run(args: &GenerateArgs) -> Result<ExitCode, CliError> {
         ReferenceModel::Hale => reference::hale(args.elements),
         ReferenceModel::Vfa => reference::vfa(args.elements_per_4m),
     };
-    println!("{}", serde_json::to_string_pretty(&model)?);
+    outln!("{}", serde_json::to_string_pretty(&model)?);
     Ok(ExitCode::SUCCESS)
 }

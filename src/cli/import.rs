@@ -116,7 +116,7 @@ pub fn run(command: &ImportCommand) -> Result<ExitCode, CliError> {
             path: path.clone(),
             source,
         })?,
-        None => print!("{text}"),
+        None => out!("{text}"),
     }
     let m = &imported.model;
     let count = |f: fn(&flexloads::model::Component) -> usize| -> usize {

@@ -1,6 +1,16 @@
 //! Subcommands and their dispatch. Each subcommand reads its input, calls the library and
 //! prints; no physics here.
 
+/// `print!` to stdout that ends the process quietly when the reader has gone (`| head`).
+macro_rules! out {
+    ($($t:tt)*) => { $crate::cli::write_stdout(format_args!($($t)*)) };
+}
+
+/// `println!` to stdout that ends the process quietly when the reader has gone (`| head`).
+macro_rules! outln {
+    ($($t:tt)*) => { $crate::cli::write_stdout(format_args!("{}\n", format_args!($($t)*))) };
+}
+
 mod bench;
 mod export;
 mod extract;
@@ -116,6 +126,20 @@ enum SchemaFormat {
     StickModel,
 }
 
+/// Writes to stdout; a closed pipe (the reader took what it wanted) exits with status 0 and no
+/// message, any other write error with status 2.
+pub fn write_stdout(args: std::fmt::Arguments) {
+    use std::io::Write;
+    let mut stdout = std::io::stdout().lock();
+    if let Err(e) = stdout.write_fmt(args).and_then(|()| stdout.flush()) {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            std::process::exit(0);
+        }
+        eprintln!("flexloads: standard output: {e}");
+        std::process::exit(2);
+    }
+}
+
 /// Errors the CLI reports before exiting with status 2.
 #[derive(Debug, thiserror::Error)]
 pub enum CliError {
@@ -166,7 +190,7 @@ pub fn run(cli: Cli) -> Result<ExitCode, CliError> {
                 SchemaFormat::Study => flexloads::study::StudyDefinition::json_schema(),
                 SchemaFormat::StickModel => flexloads::model::StickModel::json_schema(),
             };
-            println!("{}", serde_json::to_string_pretty(&schema)?);
+            outln!("{}", serde_json::to_string_pretty(&schema)?);
             Ok(ExitCode::SUCCESS)
         }
     }

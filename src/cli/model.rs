@@ -25,7 +25,7 @@ fn report_invalid(e: &ModelError) -> ExitCode {
 pub fn validate(file: &Path) -> Result<ExitCode, CliError> {
     match load(file)? {
         Ok(m) => {
-            println!(
+            outln!(
                 "{}",
                 serde_json::to_string_pretty(
                     &json!({"valid": true, "errors": [], "warnings": m.warnings()})
@@ -34,7 +34,7 @@ pub fn validate(file: &Path) -> Result<ExitCode, CliError> {
             Ok(ExitCode::SUCCESS)
         }
         Err(e) => {
-            println!(
+            outln!(
                 "{}",
                 serde_json::to_string_pretty(
                     &json!({"valid": false, "errors": e.issues(), "warnings": []})
@@ -52,9 +52,9 @@ pub fn summary(file: &Path, table: bool, modes: usize) -> Result<ExitCode, CliEr
     };
     let s = ModelSummary::compute(&model, modes)?;
     if table {
-        print!("{}", render_table(&s));
+        out!("{}", render_table(&s));
     } else {
-        println!("{}", serde_json::to_string_pretty(&s)?);
+        outln!("{}", serde_json::to_string_pretty(&s)?);
     }
     Ok(ExitCode::SUCCESS)
 }

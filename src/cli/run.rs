@@ -42,6 +42,24 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
         Ok(m) => m,
         Err((what, e)) => return Ok(rejected(&what, &args.file, &e)),
     };
+    let stations: Vec<&str> = model
+        .topology()
+        .stations
+        .iter()
+        .map(|s| s.name.as_str())
+        .collect();
+    if args.plot.is_some() && !stations.contains(&args.station.as_str()) {
+        eprintln!(
+            "flexloads: --station {:?} is not a monitoring station of the model; it has: {}",
+            args.station,
+            if stations.is_empty() {
+                "none".to_string()
+            } else {
+                stations.join(", ")
+            }
+        );
+        return Ok(ExitCode::from(2));
+    }
     let (result, histories) = match run_analysis(&request, &model) {
         Ok(r) => r,
         Err(e) => {
@@ -59,7 +77,7 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
             }
         }
     }
-    println!("{}", serde_json::to_string_pretty(&out)?);
+    outln!("{}", serde_json::to_string_pretty(&out)?);
     if let Some(path) = &args.csv {
         write(path, &csv(&histories))?;
     }

@@ -133,7 +133,7 @@ pub fn worker_command(database: &DatabaseArgs, worker: &WorkerArgs) -> Result<Ex
     rt.block_on(async {
         let store = Store::connect(&database.database_url).await?;
         let pool = WorkerPool::start(store.clone(), tokio::runtime::Handle::current(), config);
-        println!("flexloads worker {} started", pool.config.name);
+        outln!("flexloads worker {} started", pool.config.name);
         flexloads::api::shutdown_signal().await;
         let _ = tokio::task::spawn_blocking(move || pool.shutdown()).await;
         store.close().await;
@@ -147,7 +147,7 @@ pub fn migrate_command(database: &DatabaseArgs) -> Result<ExitCode, CliError> {
     runtime()?
         .block_on(async {
             let store = Store::connect(&database.database_url).await?;
-            println!("database at the latest schema ({})", store.backend().name());
+            outln!("database at the latest schema ({})", store.backend().name());
             store.close().await;
             Ok::<_, flexloads::store::StoreError>(())
         })
@@ -169,11 +169,11 @@ pub fn keys_command(database: &DatabaseArgs, command: &KeysCommand) -> Result<Ex
                     if let Some(n) = max_queued_runs {
                         store.set_tenant_quota(tenant, *n).await?;
                     }
-                    println!("{}", serde_json::to_string_pretty(&key).unwrap_or_default());
+                    outln!("{}", serde_json::to_string_pretty(&key).unwrap_or_default());
                 }
                 KeysCommand::List => {
                     let keys = store.list_keys().await?;
-                    println!(
+                    outln!(
                         "{}",
                         serde_json::to_string_pretty(&keys).unwrap_or_default()
                     );
@@ -182,7 +182,7 @@ pub fn keys_command(database: &DatabaseArgs, command: &KeysCommand) -> Result<Ex
                     if !store.revoke_key(id).await? {
                         return Ok(false);
                     }
-                    println!("revoked {id}");
+                    outln!("revoked {id}");
                 }
             }
             store.close().await;

@@ -100,7 +100,7 @@ pub fn run(args: &StudyArgs) -> Result<ExitCode, CliError> {
     )?;
     write(&out.join("parameters.csv"), &csv(&results))?;
     figures(&out, &results, model.model().name.as_str())?;
-    print!("{}", table(&results, run.wall_time_s, &out));
+    out!("{}", table(&results, run.wall_time_s, &out));
     Ok(ExitCode::SUCCESS)
 }
 

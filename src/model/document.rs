@@ -53,8 +53,9 @@ pub fn from_value<T: DeserializeOwned + JsonSchema>(value: &Value) -> Result<T, 
     })
 }
 
-/// The text as one JSON value: a syntax error, text after the value or a key given twice is
-/// an issue (`malformed_json`, or `duplicate_field` at the key's path).
+/// The text as one JSON value: a syntax error, text after the value, a key given twice or a
+/// control character in a string is an issue (`malformed_json`, `duplicate_field` or
+/// `control_character` at its path).
 pub fn parse_json(bytes: &[u8]) -> Result<Value, ValidationIssue> {
     let mut de = serde_json::Deserializer::from_slice(bytes);
     let Strict(value) = serde_path_to_error::deserialize(&mut de).map_err(|e| {
@@ -68,6 +69,9 @@ pub fn parse_json(bytes: &[u8]) -> Result<Value, ValidationIssue> {
         }
     })?;
     de.end().map_err(|e| malformed(&[], &e))?;
+    if let Some(issue) = super::control_chars::control_character_issue(&value) {
+        return Err(issue);
+    }
     Ok(value)
 }
 

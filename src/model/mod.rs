@@ -2,6 +2,7 @@
 //!
 //! Owns the input format and its rules. Knows nothing of elements, matrices or solvers.
 
+mod control_chars;
 mod document;
 mod error;
 pub mod nastran;
@@ -15,6 +16,7 @@ pub mod unit_loads;
 mod units;
 mod validate;
 
+pub use control_chars::CONTROL_CHARACTER;
 pub use document::{MALFORMED_JSON, coded, from_value, parse_json, path_text, read_document};
 pub use error::{ModelError, ValidationIssue};
 pub use planform::Planform;

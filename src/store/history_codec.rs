@@ -1,11 +1,13 @@
-//! Compact binary encoding of a run's time histories: named series of equal length stored as
-//! little-endian `f32` (relative precision 6·10⁻⁸, ample for plotting; the peaks a study uses
-//! are kept in `f64` in the run's JSON result).
+//! Binary encoding of a run's time histories: named series of equal length stored as
+//! little-endian `f64`, the values the peaks of the run's JSON result were taken from, so a
+//! history's extreme is the stored peak to the last bit. Blobs of the earlier `f32` layout
+//! (`FLH1`, 6·10⁻⁸ relative, which disagreed with the peaks in the 7th digit) still decode.
 //!
-//! Layout: `b"FLH1"`, u32 series count, u32 samples per series, then per series a u16 name
-//! length and the UTF-8 name, then the samples of every series in order.
+//! Layout: `b"FLH2"` (`b"FLH1"`: f32 samples), u32 series count, u32 samples per series, then
+//! per series a u16 name length and the UTF-8 name, then the samples of every series in order.
 
-const MAGIC: &[u8; 4] = b"FLH1";
+const MAGIC: &[u8; 4] = b"FLH2";
+const MAGIC_F32: &[u8; 4] = b"FLH1";
 
 /// Named series of equal length (the first is usually time).
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -40,7 +42,7 @@ pub enum HistoryCodecError {
 /// Encodes `set` (all series must have the same length).
 pub fn encode_series(set: &SeriesSet) -> Result<Vec<u8>, HistoryCodecError> {
     let n = set.series.first().map_or(0, Vec::len);
-    let mut out = Vec::with_capacity(12 + set.series.len() * (n * 4 + 24));
+    let mut out = Vec::with_capacity(12 + set.series.len() * (n * 8 + 24));
     out.extend_from_slice(MAGIC);
     out.extend_from_slice(&(set.series.len() as u32).to_le_bytes());
     out.extend_from_slice(&(n as u32).to_le_bytes());
@@ -54,7 +56,7 @@ pub fn encode_series(set: &SeriesSet) -> Result<Vec<u8>, HistoryCodecError> {
     }
     for s in &set.series {
         for &v in s {
-            out.extend_from_slice(&(v as f32).to_le_bytes());
+            out.extend_from_slice(&v.to_le_bytes());
         }
     }
     Ok(out)
@@ -84,13 +86,15 @@ impl<'a> Reader<'a> {
 /// Decodes a blob written by [`encode_series`].
 pub fn decode_series(bytes: &[u8]) -> Result<SeriesSet, HistoryCodecError> {
     let mut r = Reader { bytes, at: 0 };
-    if r.take(4)? != MAGIC {
-        return Err(HistoryCodecError::Magic);
-    }
+    let width = match r.take(4)? {
+        m if m == MAGIC => 8,
+        m if m == MAGIC_F32 => 4,
+        _ => return Err(HistoryCodecError::Magic),
+    };
     let count = r.u32()?;
     let n = r.u32()?;
     // Every series needs at least its name length and samples: reject absurd headers early.
-    if count.saturating_mul(n.saturating_mul(4).saturating_add(2)) > bytes.len() {
+    if count.saturating_mul(n.saturating_mul(width).saturating_add(2)) > bytes.len() {
         return Err(HistoryCodecError::Truncated);
     }
     let mut names = Vec::with_capacity(count);
@@ -103,12 +107,16 @@ pub fn decode_series(bytes: &[u8]) -> Result<SeriesSet, HistoryCodecError> {
     }
     let mut series = Vec::with_capacity(count);
     for _ in 0..count {
-        let raw = r.take(n * 4)?;
-        series.push(
+        let raw = r.take(n * width)?;
+        series.push(if width == 8 {
+            raw.chunks_exact(8)
+                .map(|c| f64::from_le_bytes([c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7]]))
+                .collect()
+        } else {
             raw.chunks_exact(4)
                 .map(|c| f64::from(f32::from_le_bytes([c[0], c[1], c[2], c[3]])))
-                .collect(),
-        );
+                .collect()
+        });
     }
     Ok(SeriesSet { names, series })
 }
@@ -118,26 +126,37 @@ mod tests {
     use super::*;
 
     #[test]
-    fn round_trip_within_single_precision() {
+    fn round_trip_is_exact_so_the_peak_of_a_history_is_the_stored_peak() {
+        let moment = vec![5.1229e5, 1_593_541.234_567_89, -5.6e5, 0.0, 1.0 / 3.0];
         let set = SeriesSet {
             names: vec!["time".into(), "wing_root_right/bending_moment".into()],
             series: vec![
                 (0..5).map(|i| f64::from(i) * 0.0025).collect(),
-                vec![5.1229e5, 1.59354e6, -5.6e5, 0.0, 1.0],
+                moment.clone(),
             ],
         };
         let blob = encode_series(&set).unwrap();
-        assert_eq!(blob.len(), 12 + 2 + 4 + 2 + 30 + 2 * 5 * 4);
+        assert_eq!(blob.len(), 12 + 2 + 4 + 2 + 30 + 2 * 5 * 8);
         let back = decode_series(&blob).unwrap();
-        assert_eq!(back.names, set.names);
-        for (a, b) in back
-            .series
-            .iter()
-            .flatten()
-            .zip(set.series.iter().flatten())
-        {
-            assert!((a - b).abs() <= 1e-7 * b.abs().max(1e-3), "{a} vs {b}");
+        assert_eq!(back, set);
+        let peak = moment.iter().copied().fold(f64::MIN, f64::max);
+        let stored = back.series[1].iter().copied().fold(f64::MIN, f64::max);
+        assert_eq!(stored.to_bits(), peak.to_bits());
+    }
+
+    #[test]
+    fn blobs_of_the_f32_layout_still_decode() {
+        let mut blob = b"FLH1".to_vec();
+        blob.extend_from_slice(&1u32.to_le_bytes());
+        blob.extend_from_slice(&2u32.to_le_bytes());
+        blob.extend_from_slice(&1u16.to_le_bytes());
+        blob.extend_from_slice(b"m");
+        for v in [1.5f32, -2.25] {
+            blob.extend_from_slice(&v.to_le_bytes());
         }
+        let back = decode_series(&blob).unwrap();
+        assert_eq!(back.names, vec!["m".to_string()]);
+        assert_eq!(back.series, vec![vec![1.5, -2.25]]);
     }
 
     #[test]

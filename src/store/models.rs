@@ -59,7 +59,8 @@ impl Store {
         Ok(row.map(|r| r.try_get(0)).transpose()?)
     }
 
-    /// Stores `document` (canonical, hash `hash`) as a model of `tenant`.
+    /// Stores `document` (canonical, hash `hash`) as a model of `tenant`, in one transaction:
+    /// a failed model row leaves no document behind.
     pub async fn put_model(
         &self,
         tenant: &str,
@@ -68,7 +69,16 @@ impl Store {
         document: &str,
         summary: &str,
     ) -> Result<StoredModel, StoreError> {
-        self.ensure_document(hash, document).await?;
+        let mut tx = self.pool().begin().await?;
+        sqlx::query(
+            "INSERT INTO model_documents (hash, document, bytes) VALUES ($1, $2, $3) \
+             ON CONFLICT (hash) DO NOTHING",
+        )
+        .bind(hash)
+        .bind(document)
+        .bind(document.len() as i64)
+        .execute(&mut *tx)
+        .await?;
         let inserted = sqlx::query(
             "INSERT INTO models (id, tenant_id, hash, name, summary, created_at) \
              VALUES ($1, $2, $3, $4, $5, $6) ON CONFLICT (tenant_id, hash) DO NOTHING",
@@ -79,7 +89,7 @@ impl Store {
         .bind(name)
         .bind(summary)
         .bind(now_ms())
-        .execute(self.pool())
+        .execute(&mut *tx)
         .await?
         .rows_affected()
             == 1;
@@ -88,8 +98,9 @@ impl Store {
         )
         .bind(tenant)
         .bind(hash)
-        .fetch_one(self.pool())
+        .fetch_one(&mut *tx)
         .await?;
+        tx.commit().await?;
         Ok(StoredModel {
             row: model_of(&row)?,
             created: inserted,

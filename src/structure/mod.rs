@@ -12,6 +12,7 @@ mod dynamics;
 mod frame;
 mod inertia;
 mod iteration_matrix;
+mod lanczos;
 mod mirror_subspace;
 mod modal_model;
 mod mode_shape;
@@ -32,9 +33,10 @@ pub use corotational::{CoRotationalBeam, ElementResponse, NodeState};
 pub use damping::ModalDamping;
 pub use dynamics::TransientSolver;
 pub use frame::ElementFrame;
+pub use lanczos::LanczosWork;
 pub use modal_model::{ModalConvergence, ModalMarch, ModalModel, ModalResponse, modal_convergence};
 pub use mode_shape::{Deformation, ModeDescription, describe};
-pub use modes::{ModalAnalysis, NormalModes};
+pub use modes::{DENSE_MODES_MAX_DOFS, ModalAnalysis, NormalModes};
 pub use nonlinear::{
     FailureReason, LoadCase, NewtonOptions, NonlinearError, NonlinearStructure, StaticEquilibrium,
     element_local_forces,

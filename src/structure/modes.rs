@@ -14,9 +14,15 @@ use faer::{Mat, Par, Side};
 use super::StructureError;
 use super::assembly::LinearStructure;
 use super::constraints::NodeDofs;
+use super::lanczos::{LanczosWork, lowest_elastic_modes, mat_vec};
 
 /// Eigenvalues μ = 1/ω² below this fraction of the largest are massless DOFs (ω → ∞).
 const MASSLESS_FRACTION: f64 = 1e-12;
+
+/// Above this many DOFs a limited number of modes comes from shift-invert Lanczos
+/// (`lanczos.rs`); the dense solution's n³ time and n² memory (131 s of CPU for 6 000 DOFs)
+/// are kept for small structures and for the full spectrum the modal damping needs.
+pub const DENSE_MODES_MAX_DOFS: usize = 1200;
 
 /// Normal modes, rigid-body modes first, then elastic modes by ascending frequency.
 #[derive(Debug, Clone)]
@@ -37,15 +43,75 @@ pub struct ModalAnalysis {
 }
 
 impl ModalAnalysis {
-    /// Solves the eigenproblem of a linear structure (dense; sized for stick models).
+    /// Solves the eigenproblem of a linear structure: dense up to [`DENSE_MODES_MAX_DOFS`] or
+    /// when every mode is asked for, else the `max_modes` lowest by Lanczos.
     pub fn solve(&self, s: &LinearStructure) -> Result<NormalModes, StructureError> {
+        match self.max_modes {
+            Some(count) if s.dof_count() > DENSE_MODES_MAX_DOFS => {
+                Ok(self.solve_lanczos(s, count)?.0)
+            }
+            _ => self.solve_dense(s),
+        }
+    }
+
+    /// The `count` lowest modes (rigid-body modes included) by shift-invert Lanczos, with the
+    /// work it took.
+    pub fn solve_lanczos(
+        &self,
+        s: &LinearStructure,
+        count: usize,
+    ) -> Result<(NormalModes, LanczosWork), StructureError> {
+        let n = s.dof_count();
+        let free = s.dofs.nodes.iter().all(|d| !matches!(d, NodeDofs::Fixed));
+        let (mut omega, rigid) = if free {
+            let r = rigid_body_vectors(s);
+            let product = |a: &faer::sparse::SparseColMat<usize, f64>| {
+                let mut out = Mat::<f64>::zeros(n, 6);
+                for j in 0..6 {
+                    let column: Vec<f64> = (0..n).map(|i| r[(i, j)]).collect();
+                    for (i, v) in mat_vec(a, &column).into_iter().enumerate() {
+                        out[(i, j)] = v;
+                    }
+                }
+                r.transpose() * &out
+            };
+            let (omega, shapes) = rigid_body_modes(&product(&s.stiffness), &product(&s.mass), &r)?;
+            (omega, Some(shapes))
+        } else {
+            (Vec::new(), None)
+        };
+        let rigid_count = omega.len();
+        let elastic = count.saturating_sub(rigid_count);
+        let (omega2, elastic_shapes, work) = lowest_elastic_modes(s, rigid.as_ref(), elastic)?;
+        omega.extend(omega2.iter().map(|w2| w2.sqrt()));
+        let mut shapes = Mat::<f64>::zeros(n, omega.len());
+        if let Some(r) = &rigid {
+            shapes.subcols_mut(0, rigid_count).copy_from(r);
+        }
+        shapes
+            .subcols_mut(rigid_count, omega2.len())
+            .copy_from(&elastic_shapes);
+        Ok((
+            NormalModes {
+                rigid_body_count: rigid_count,
+                omega,
+                shapes,
+            },
+            work,
+        ))
+    }
+
+    /// The dense generalised symmetric eigen-solution (every finite mode, then truncated).
+    pub fn solve_dense(&self, s: &LinearStructure) -> Result<NormalModes, StructureError> {
         let n = s.dof_count();
         let k = s.stiffness.to_dense();
         let m = s.mass.to_dense();
         let free = s.dofs.nodes.iter().all(|d| !matches!(d, NodeDofs::Fixed));
         let (rigid_omega, rigid_shapes, reflectors) = if free {
             let r = rigid_body_vectors(s);
-            let (omega, shapes) = rigid_body_modes(&k, &m, &r)?;
+            let krr = r.transpose() * &k * &r;
+            let mrr = r.transpose() * &m * &r;
+            let (omega, shapes) = rigid_body_modes(&krr, &mrr, &r)?;
             let mut w = &m * &r;
             let reflectors = householder(&mut w);
             (omega, Some(shapes), reflectors)
@@ -146,18 +212,17 @@ fn rigid_body_vectors(s: &LinearStructure) -> Mat<f64> {
 }
 
 /// Rigid-body modes as M-orthonormal combinations of R diagonalising Rᵀ·K·R.
+/// `krr` = Rᵀ·K·R and `mrr` = Rᵀ·M·R.
 fn rigid_body_modes(
-    k: &Mat<f64>,
-    m: &Mat<f64>,
+    krr: &Mat<f64>,
+    mrr: &Mat<f64>,
     r: &Mat<f64>,
 ) -> Result<(Vec<f64>, Mat<f64>), StructureError> {
-    let mrr = r.transpose() * m * r;
-    let krr = r.transpose() * k * r;
     let llt = mrr
         .llt(Side::Lower)
         .map_err(|_| StructureError::SingularRigidBodyMass)?;
     let l = llt.L();
-    let mut x = krr;
+    let mut x = krr.clone();
     solve_lower_triangular_in_place(l, x.as_mut(), Par::Seq);
     let mut a = x.transpose().to_owned();
     solve_lower_triangular_in_place(l, a.as_mut(), Par::Seq);

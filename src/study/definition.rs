@@ -48,9 +48,9 @@ pub struct StudyDefinition {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub cs25_sweep: Option<Cs25Sweep>,
     /// Allowable error of Δ̂ as a fraction of the baseline nonlinear peak of the same sign
-    /// (0.008 = 0.8 %) [-].
+    /// (0.008 = 0.8 %; at most 1: an error as large as the peak accepts anything) [-].
     #[serde(default = "default_allowable")]
-    #[schemars(extend("exclusiveMinimum" = 0))]
+    #[schemars(extend("exclusiveMinimum" = 0), range(max = 1.0))]
     pub allowable_error: f64,
     /// Time integration and modelling options of every analysis.
     #[serde(default)]
@@ -214,8 +214,8 @@ impl StudyDefinition {
         own.number(
             ".allowable_error",
             self.allowable_error,
-            self.allowable_error > 0.0,
-            "a fraction of the baseline peak > 0",
+            self.allowable_error > 0.0 && self.allowable_error <= 1.0,
+            "a fraction of the baseline peak > 0 and ≤ 1",
         );
         if self.parameters.is_empty() {
             own.push(
@@ -226,6 +226,7 @@ impl StudyDefinition {
             );
         }
         out.extend(own.list);
+        out.extend(super::limits::size_issues(self));
         for (i, p) in self.parameters.iter().enumerate() {
             out.extend(p.issues(&format!("$.parameters[{i}]")));
         }

@@ -7,6 +7,7 @@ mod apply;
 mod definition;
 mod delta;
 mod error;
+mod limits;
 mod linear;
 mod parameter;
 mod plan;
@@ -22,6 +23,7 @@ pub use definition::{
 };
 pub use delta::{DeltaTemplate, DesignDelta, SectionProperty};
 pub use error::DeltaError;
+pub use limits::{MAX_DESIGN_POINTS, MAX_GUSTS, MAX_PARAMETERS, MAX_REQUESTED_ANALYSES};
 pub use linear::Linear;
 pub use parameter::{GenericParameter, Parameter, ParameterAxis, UnknownName, check_names, names};
 pub use plan::{
