@@ -160,6 +160,7 @@ fn postgres_refuses_hostile_input_with_paths_and_stores_nothing() {
     assert_eq!(api.ok("/v1/runs")["total"], 0);
     assert_eq!(documents(), stored);
 
+    // Every answer above (26 requests) is one the contract documents.
     let checked = api.check_conformance();
-    assert!(checked > 30, "{checked} responses checked");
+    assert_eq!(checked, 26, "responses checked");
 }

@@ -137,7 +137,10 @@ fn lanczos_and_dense_modes_agree() {
             .enumerate()
             .skip(sparse.rigid_body_count)
         {
-            assert!((a / b - 1.0).abs() < 1e-9, "mode {i}: {a} against {b}");
+            // The dense path forms L⁻¹·M·L⁻ᵀ with the Cholesky factor of a stiffness of
+            // condition ~1e11 (7 cm elements, EA = 1e10 N); its lowest frequencies carry ~1e-8
+            // of round-off, which the refined Lanczos solves do not.
+            assert!((a / b - 1.0).abs() < 1e-7, "mode {i}: {a} against {b}");
         }
         // Shapes: M-normalised, so each Lanczos shape is ± the dense one where the frequency is
         // single (all of them here: bending EI and 100·EI, torsion and axial are apart).

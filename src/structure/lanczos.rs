@@ -23,6 +23,9 @@ const MECHANISM_OMEGA_SQUARED: f64 = 1e-6;
 /// about the square of it relative to the gap.
 const RESIDUAL_TOLERANCE: f64 = 1e-10;
 
+/// Steps of iterative refinement of each solve with K + ρM.
+const REFINEMENTS: usize = 2;
+
 /// Lanczos vectors beyond the wanted modes before the first convergence check.
 const EXTRA_VECTORS: usize = 20;
 
@@ -70,6 +73,16 @@ pub(super) fn lowest_elastic_modes(
         let mut rhs = Mat::<f64>::from_fn(n, 1, |i, _| mx[i]);
         lu.solve_in_place(rhs.as_mut());
         let mut y: Vec<f64> = (0..n).map(|i| rhs[(i, 0)]).collect();
+        // Iterative refinement: short elements make K + ρM ill-conditioned (2 mm beam elements:
+        // ~1e13), and one solve then loses ~1e-3 in the lowest elastic modes.
+        for _ in 0..REFINEMENTS {
+            let ay = mat_vec(&shifted, &y);
+            let mut r = Mat::<f64>::from_fn(n, 1, |i, _| mx[i] - ay[i]);
+            lu.solve_in_place(r.as_mut());
+            y.iter_mut()
+                .enumerate()
+                .for_each(|(i, yi)| *yi += r[(i, 0)]);
+        }
         if y.iter().any(|v| !v.is_finite()) {
             return Err(mechanism(rigid.is_some()));
         }
