@@ -75,7 +75,20 @@ fn step_check_reports_the_w4_criterion() {
         }))
         .expect("request")
     };
-    for (step, converged) in [(0.0025, true), (0.02, false)] {
+    // At h = 2.5 ms every peak is within W4's 0.1 % (3.9e-4) but Δ moves 4.3 % (−1076 → −1145
+    // N·m): converged for the peaks, not for the study's Δ (the old criterion said converged).
+    for (step, converged) in [(0.0025, false), (0.02, false)] {
+        if step == 0.0025 {
+            let r = request(step);
+            let (result, _) = run_analysis(&r, &model).expect("analysis");
+            let check = step_convergence(&r, &model, &result).expect("step check");
+            assert!(check.worst_change < 1e-3, "peaks: {}", check.worst_change);
+            assert!(
+                check.worst_increment_change > 1e-2,
+                "Δ: {}",
+                check.worst_increment_change
+            );
+        }
         let r = request(step);
         let (result, _) = run_analysis(&r, &model).expect("analysis");
         let check = step_convergence(&r, &model, &result).expect("step check");
