@@ -74,7 +74,7 @@ pub(super) fn lowest_elastic_modes(
         lu.solve_in_place(rhs.as_mut());
         let mut y: Vec<f64> = (0..n).map(|i| rhs[(i, 0)]).collect();
         // Iterative refinement: short elements make K + ρM ill-conditioned (2 mm beam elements:
-        // ~1e13), and one solve then loses ~1e-3 in the lowest elastic modes.
+        // ~1e13). It did not remove the 1e-3 deficit of the 5000-node beam's first mode.
         for _ in 0..REFINEMENTS {
             let ay = mat_vec(&shifted, &y);
             let mut r = Mat::<f64>::from_fn(n, 1, |i, _| mx[i] - ay[i]);
