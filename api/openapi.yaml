@@ -189,6 +189,7 @@ paths:
           content:
             application/json:
               schema: { $ref: "#/components/schemas/Model" }
+        "400": { $ref: "#/components/responses/Error" }
         "401": { $ref: "#/components/responses/Error" }
         "503": { $ref: "#/components/responses/Error" }
         "404": { $ref: "#/components/responses/Error" }
@@ -203,6 +204,7 @@ paths:
           content:
             application/json:
               schema: { $ref: "#/components/schemas/StickModelDocument" }
+        "400": { $ref: "#/components/responses/Error" }
         "401": { $ref: "#/components/responses/Error" }
         "503": { $ref: "#/components/responses/Error" }
         "404": { $ref: "#/components/responses/Error" }
@@ -256,6 +258,7 @@ paths:
           content:
             application/json:
               schema: { $ref: "#/components/schemas/Analysis" }
+        "400": { $ref: "#/components/responses/Error" }
         "401": { $ref: "#/components/responses/Error" }
         "503": { $ref: "#/components/responses/Error" }
         "404": { $ref: "#/components/responses/Error" }
@@ -332,6 +335,7 @@ paths:
           content:
             application/json:
               schema: { $ref: "#/components/schemas/Study" }
+        "400": { $ref: "#/components/responses/Error" }
         "401": { $ref: "#/components/responses/Error" }
         "503": { $ref: "#/components/responses/Error" }
         "404": { $ref: "#/components/responses/Error" }
@@ -346,6 +350,7 @@ paths:
           content:
             text/event-stream:
               schema: { type: string }
+        "400": { $ref: "#/components/responses/Error" }
         "401": { $ref: "#/components/responses/Error" }
         "503": { $ref: "#/components/responses/Error" }
         "404": { $ref: "#/components/responses/Error" }
@@ -360,6 +365,7 @@ paths:
           content:
             application/json:
               schema: { $ref: "#/components/schemas/StudyRuns" }
+        "400": { $ref: "#/components/responses/Error" }
         "401": { $ref: "#/components/responses/Error" }
         "503": { $ref: "#/components/responses/Error" }
         "404": { $ref: "#/components/responses/Error" }
@@ -374,6 +380,7 @@ paths:
           content:
             application/json:
               schema: { $ref: "#/components/schemas/StudyResults" }
+        "400": { $ref: "#/components/responses/Error" }
         "401": { $ref: "#/components/responses/Error" }
         "503": { $ref: "#/components/responses/Error" }
         "404": { $ref: "#/components/responses/Error" }
@@ -389,6 +396,7 @@ paths:
           content:
             application/json:
               schema: { $ref: "#/components/schemas/Sensitivities" }
+        "400": { $ref: "#/components/responses/Error" }
         "401": { $ref: "#/components/responses/Error" }
         "503": { $ref: "#/components/responses/Error" }
         "404": { $ref: "#/components/responses/Error" }
@@ -404,6 +412,7 @@ paths:
           content:
             application/json:
               schema: { $ref: "#/components/schemas/Study" }
+        "400": { $ref: "#/components/responses/Error" }
         "401": { $ref: "#/components/responses/Error" }
         "503": { $ref: "#/components/responses/Error" }
         "404": { $ref: "#/components/responses/Error" }
@@ -435,6 +444,7 @@ paths:
           content:
             application/json:
               schema: { $ref: "#/components/schemas/RunDetail" }
+        "400": { $ref: "#/components/responses/Error" }
         "401": { $ref: "#/components/responses/Error" }
         "503": { $ref: "#/components/responses/Error" }
         "404": { $ref: "#/components/responses/Error" }
@@ -466,6 +476,7 @@ paths:
           content:
             application/json:
               schema: { $ref: "#/components/schemas/Ranking" }
+        "400": { $ref: "#/components/responses/Error" }
         "401": { $ref: "#/components/responses/Error" }
         "503": { $ref: "#/components/responses/Error" }
 components:
@@ -475,10 +486,10 @@ components:
       scheme: bearer
       description: "An API key `flx_<id>_<secret>` from `flexloads keys create`."
   parameters:
-    id: { name: id, in: path, required: true, schema: { type: string } }
+    id: { name: id, in: path, required: true, description: "An id the service issued; one that is not UTF-8 after percent-decoding or holds a control character is a 400 (invalid_path).", schema: { type: string } }
     station: { name: station, in: query, required: true, description: "A monitoring station (e.g. wing_root_right: its loads), `rigid_body` (plunge, pitch, roll, yaw and rates since the trimmed state), a lifting-surface tip (e.g. wing_right_tip: its elastic deflection from jig in the body frame), or `tail_downwash` (epsilon, the wing's downwash angle at the horizontal tail in rad).", schema: { type: string } }
     limit: { name: limit, in: query, schema: { type: integer, minimum: 1, maximum: 500, default: 50 } }
-    offset: { name: offset, in: query, schema: { type: integer, minimum: 0, default: 0 } }
+    offset: { name: offset, in: query, description: "Rows to skip; a value beyond 2^63 − 1 is a 400 (invalid_query).", schema: { type: integer, format: int64, minimum: 0, maximum: 9223372036854775807, default: 0 } }
   responses:
     Error:
       description: "An error (see `Error.code`)."

@@ -75,7 +75,20 @@ fn step_check_reports_the_w4_criterion() {
         }))
         .expect("request")
     };
-    for (step, converged) in [(0.0025, true), (0.02, false)] {
+    // At h = 2.5 ms every peak is within W4's 0.1 % (3.9e-4) but Δ moves 4.3 % (−1076 → −1145
+    // N·m): converged for the peaks, not for the study's Δ (the old criterion said converged).
+    for (step, converged) in [(0.0025, false), (0.02, false)] {
+        if step == 0.0025 {
+            let r = request(step);
+            let (result, _) = run_analysis(&r, &model).expect("analysis");
+            let check = step_convergence(&r, &model, &result).expect("step check");
+            assert!(check.worst_change < 1e-3, "peaks: {}", check.worst_change);
+            assert!(
+                check.worst_increment_change > 1e-2,
+                "Δ: {}",
+                check.worst_increment_change
+            );
+        }
         let r = request(step);
         let (result, _) = run_analysis(&r, &model).expect("analysis");
         let check = step_convergence(&r, &model, &result).expect("step check");
@@ -90,8 +103,25 @@ fn step_check_reports_the_w4_criterion() {
         );
         assert_eq!(check.half_step, 0.5 * step);
         assert_eq!(check.runs.len(), 2);
+        // Δ, the quantity a study differences, is judged too (issue 19: a step check said
+        // converged while Δ moved 6 %): its change against max(|Δ|, 0.1 % of the peak).
+        let nonlinear_root = &result.runs[1].stations[0];
+        let floor = 1e-3 * nonlinear_root.max.abs().max(nonlinear_root.min.abs());
+        let delta = &result.nonlinear_increment[0];
+        let half = &check.nonlinear_increment_half_step[0];
+        let moved = (half.max - delta.max).abs() / delta.max.abs().max(floor);
+        println!(
+            "step {step}: Δ max moved {moved:.3e}; worst Δ change {:.3e}",
+            check.worst_increment_change
+        );
+        assert_eq!(check.increment_changes[0].station, delta.station);
+        assert!((check.increment_changes[0].max_change - moved).abs() <= 1e-12 * moved.max(1.0));
+        assert!(check.worst_increment_change >= moved);
         assert_eq!(check.converged, converged, "step {step}");
-        assert_eq!(check.converged, check.worst_change < 1e-3);
+        assert_eq!(
+            check.converged,
+            check.worst_change < 1e-3 && check.worst_increment_change < 1e-2
+        );
         assert_eq!(
             check.nonlinear_increment_half_step.len(),
             result.nonlinear_increment.len()

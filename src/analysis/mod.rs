@@ -55,7 +55,7 @@ pub use run_result::{
     run_units,
 };
 pub use step_check::{
-    NEGLIGIBLE_LOAD, RunStepChange, STEP_TOLERANCE, StationStepChange, StepConvergence,
-    step_convergence,
+    INCREMENT_STEP_TOLERANCE, IncrementStepChange, NEGLIGIBLE_INCREMENT, NEGLIGIBLE_LOAD,
+    RunStepChange, STEP_TOLERANCE, StationStepChange, StepConvergence, step_convergence,
 };
 pub use trim::{ControlSurfaceReport, TrimError, TrimOptions, TrimReport, TrimState, trim};

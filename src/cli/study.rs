@@ -127,8 +127,8 @@ pub fn run(args: &StudyArgs) -> Result<ExitCode, CliError> {
         )?;
         text.push_str(&table(&m));
     }
-    print!("{text}");
-    println!(
+    out!("{text}");
+    outln!(
         "\nwall time {:.1} s; results, CSV and figures in {}",
         run.wall_time_s,
         out.display()

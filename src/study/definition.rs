@@ -59,9 +59,9 @@ pub struct StudyDefinition {
     #[schemars(length(min = 1))]
     pub monitor: Option<Vec<MonitorSpec>>,
     /// Allowable error of Δ̂ as a fraction of the baseline nonlinear peak of the same sign
-    /// (0.008 = 0.8 %) [-].
+    /// (0.008 = 0.8 %; at most 1: an error as large as the peak accepts anything) [-].
     #[serde(default = "default_allowable")]
-    #[schemars(extend("exclusiveMinimum" = 0))]
+    #[schemars(extend("exclusiveMinimum" = 0), range(max = 1.0))]
     pub allowable_error: f64,
     /// Time integration and modelling options of every analysis.
     #[serde(default)]
@@ -226,8 +226,8 @@ impl StudyDefinition {
         own.number(
             ".allowable_error",
             self.allowable_error,
-            self.allowable_error > 0.0,
-            "a fraction of the baseline peak > 0",
+            self.allowable_error > 0.0 && self.allowable_error <= 1.0,
+            "a fraction of the baseline peak > 0 and ≤ 1",
         );
         if self.parameters.is_empty() {
             own.push(
@@ -238,6 +238,7 @@ impl StudyDefinition {
             );
         }
         out.extend(own.list);
+        out.extend(super::limits::size_issues(self));
         for (i, p) in self.parameters.iter().enumerate() {
             out.extend(p.issues(&format!("$.parameters[{i}]")));
         }

@@ -8,6 +8,7 @@ mod definition;
 mod delta;
 mod error;
 mod geometry;
+mod limits;
 mod linear;
 mod monitor;
 mod parameter;
@@ -26,6 +27,7 @@ pub use definition::{
 pub use delta::{DeltaTemplate, DesignDelta, SectionProperty, SizeExponents, SizeLaw};
 pub use error::DeltaError;
 pub use geometry::{MAX_ANGLE_DEG, MAX_SCALE};
+pub use limits::{MAX_DESIGN_POINTS, MAX_GUSTS, MAX_PARAMETERS, MAX_REQUESTED_ANALYSES};
 pub use linear::Linear;
 pub use monitor::{Monitor, MonitorSpec, monitor_issues, resolve_monitors, root_station};
 pub use parameter::{GenericParameter, Parameter, ParameterAxis, UnknownName, check_names, names};
