@@ -5,9 +5,8 @@
 
 use serde_json::Value;
 
-use super::document::path_text;
 use super::error::ValidationIssue;
-use super::schema_words::Step;
+use super::schema_words::{Step, path_text};
 
 /// Issue code of a string holding a control character.
 pub const CONTROL_CHARACTER: &str = "control_character";

@@ -15,7 +15,7 @@ use serde_json::{Map, Value};
 
 use super::error::ValidationIssue;
 use super::schema_words::{
-    Step, describe_value, expected_at, field_names, misplaced_array, schema_at,
+    Step, describe_value, expected_at, field_names, misplaced_array, path_text, schema_at,
 };
 
 /// Issue code of a text that is not one JSON document (a syntax error, text after the value).
@@ -118,21 +118,6 @@ fn steps(path: &serde_path_to_error::Path) -> Vec<Step> {
             Segment::Enum { .. } | Segment::Unknown => None,
         })
         .collect()
-}
-
-/// `$.components[1].elements[0]`.
-pub fn path_text(steps: &[Step]) -> String {
-    let mut out = String::from("$");
-    for s in steps {
-        match s {
-            Step::Key(k) => {
-                out.push('.');
-                out.push_str(k);
-            }
-            Step::Index(i) => out.push_str(&format!("[{i}]")),
-        }
-    }
-    out
 }
 
 /// The text between the first pair of backticks.

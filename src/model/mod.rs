@@ -18,9 +18,10 @@ mod units;
 mod validate;
 
 pub use control_chars::CONTROL_CHARACTER;
-pub use document::{MALFORMED_JSON, coded, from_value, parse_json, path_text, read_document};
+pub use document::{MALFORMED_JSON, coded, from_value, parse_json, read_document};
 pub use error::{ModelError, ValidationIssue};
 pub use planform::Planform;
+pub use schema_words::path_text;
 pub use schema_words::{Step, describe_schema, describe_value, schema_at};
 pub use section::BoxProperties;
 pub use stick::*;

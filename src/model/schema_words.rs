@@ -470,3 +470,18 @@ mod tests {
         assert_eq!(describe_value(Some(&json!([1, 2]))), "an array of 2 items");
     }
 }
+
+/// `$.components[1].elements[0]`.
+pub fn path_text(steps: &[Step]) -> String {
+    let mut out = String::from("$");
+    for s in steps {
+        match s {
+            Step::Key(k) => {
+                out.push('.');
+                out.push_str(k);
+            }
+            Step::Index(i) => out.push_str(&format!("[{i}]")),
+        }
+    }
+    out
+}

@@ -8,9 +8,11 @@ use crate::model::{ValidationIssue, read_document};
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
-use super::error::DeltaError;
+pub use super::error::StudyError;
+use super::error::invalid;
 use super::monitor::{MonitorSpec, monitor_issues};
 use super::range::ParameterRange;
+pub use super::range::{MAX_POINTS_PER_PARAMETER, STEP_TOLERANCE};
 use super::sensitivity::Grid;
 use crate::aero::{Alleviation, Cs25Gust};
 use crate::analysis::{
@@ -23,10 +25,6 @@ pub const STUDY_SCHEMA: &str = "flexloads/study/1";
 /// Default allowable error of the local-sensitivity prediction, a fraction of the baseline
 /// peak (paper §V: 0.8 %).
 pub const DEFAULT_ALLOWABLE_ERROR: f64 = 0.008;
-/// Largest |(bound − baseline)/step| − integer accepted as "a whole number of steps".
-pub const STEP_TOLERANCE: f64 = 1e-9;
-/// Most grid points one parameter may expand into.
-pub const MAX_POINTS_PER_PARAMETER: usize = 1001;
 
 /// A sensitivity study.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
@@ -109,96 +107,6 @@ pub struct ExpandedGust {
     pub source: String,
 }
 
-/// Why a study cannot be planned. Every variant names the JSON path of the offending value.
-#[derive(Debug, Clone, PartialEq, Serialize, thiserror::Error)]
-#[serde(tag = "kind", rename_all = "snake_case")]
-pub enum StudyError {
-    /// Not one JSON document, or not of the format (reading stops at the first such issue).
-    #[error("{issue}")]
-    Parse { issue: ValidationIssue },
-    /// Values the format admits but a study cannot use: all of them, each with its path.
-    #[error("{} issue(s); first: {}", .issues.len(), first(.issues))]
-    Invalid { issues: Vec<ValidationIssue> },
-    /// A design delta could not be applied at a design value.
-    #[error("{path}: at value {value}: {source}")]
-    Delta {
-        path: String,
-        value: f64,
-        source: DeltaError,
-    },
-    /// Two different analyses got the same content key (FNV-1a-64 collision).
-    #[error("{path}: content key {key} of two different analyses")]
-    KeyCollision { path: String, key: String },
-}
-
-fn first(issues: &[ValidationIssue]) -> String {
-    issues.first().map_or_else(String::new, |i| i.to_string())
-}
-
-impl StudyError {
-    /// JSON path of the (first) offending value.
-    pub fn path(&self) -> &str {
-        match self {
-            StudyError::Parse { issue } => &issue.path,
-            StudyError::Invalid { issues } => issues.first().map_or("$", |i| i.path.as_str()),
-            StudyError::Delta { path, .. } | StudyError::KeyCollision { path, .. } => path,
-        }
-    }
-
-    /// The error as issues with codes, the form the CLI and the API report.
-    pub fn issues(&self) -> Vec<ValidationIssue> {
-        match self {
-            StudyError::Parse { issue } => vec![issue.clone()],
-            StudyError::Invalid { issues } => issues.clone(),
-            StudyError::Delta {
-                path,
-                value,
-                source,
-            } => match source {
-                DeltaError::BaselineInvalid { issues }
-                | DeltaError::MakesModelInvalid { issues, .. } => issues
-                    .iter()
-                    .map(|i| ValidationIssue {
-                        path: path.clone(),
-                        code: "delta_makes_model_invalid",
-                        expected: "deltas that leave a valid model at every grid value".into(),
-                        found: format!("at x = {value}: {i}"),
-                    })
-                    .collect(),
-                other => vec![ValidationIssue {
-                    path: path.clone(),
-                    code: "invalid_delta",
-                    expected: "deltas that can be applied at every grid value".into(),
-                    found: format!("at x = {value}: {other}"),
-                }],
-            },
-            StudyError::KeyCollision { path, key } => vec![ValidationIssue {
-                path: path.clone(),
-                code: "key_collision",
-                expected: "analyses with distinct content keys".into(),
-                found: format!("content key {key} of two different analyses"),
-            }],
-        }
-    }
-}
-
-/// One issue as a study error.
-pub(super) fn invalid(
-    path: impl Into<String>,
-    code: &'static str,
-    found: impl ToString,
-    expected: &str,
-) -> StudyError {
-    StudyError::Invalid {
-        issues: vec![ValidationIssue {
-            path: path.into(),
-            code,
-            expected: expected.into(),
-            found: found.to_string(),
-        }],
-    }
-}
-
 impl StudyDefinition {
     /// Parses a study ([`read_document`]): the first issue with its JSON path.
     pub fn from_json(text: &str) -> Result<Self, StudyError> {
@@ -238,7 +146,11 @@ impl StudyDefinition {
             );
         }
         out.extend(own.list);
-        out.extend(super::limits::size_issues(self));
+        out.extend(super::limits::size_issues(
+            &self.parameters,
+            &self.gusts,
+            self.cs25_sweep.map(|s| s.gradients),
+        ));
         for (i, p) in self.parameters.iter().enumerate() {
             out.extend(p.issues(&format!("$.parameters[{i}]")));
         }

@@ -135,3 +135,89 @@ impl DeltaError {
         self.delta().map(|i| format!("{list}[{i}]{field}"))
     }
 }
+
+/// Why a study cannot be planned. Every variant names the JSON path of the offending value.
+#[derive(Debug, Clone, PartialEq, Serialize, thiserror::Error)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum StudyError {
+    /// Not one JSON document, or not of the format (reading stops at the first such issue).
+    #[error("{issue}")]
+    Parse { issue: ValidationIssue },
+    /// Values the format admits but a study cannot use: all of them, each with its path.
+    #[error("{} issue(s); first: {}", .issues.len(), first(.issues))]
+    Invalid { issues: Vec<ValidationIssue> },
+    /// A design delta could not be applied at a design value.
+    #[error("{path}: at value {value}: {source}")]
+    Delta {
+        path: String,
+        value: f64,
+        source: DeltaError,
+    },
+    /// Two different analyses got the same content key (FNV-1a-64 collision).
+    #[error("{path}: content key {key} of two different analyses")]
+    KeyCollision { path: String, key: String },
+}
+
+impl StudyError {
+    /// JSON path of the (first) offending value.
+    pub fn path(&self) -> &str {
+        match self {
+            StudyError::Parse { issue } => &issue.path,
+            StudyError::Invalid { issues } => issues.first().map_or("$", |i| i.path.as_str()),
+            StudyError::Delta { path, .. } | StudyError::KeyCollision { path, .. } => path,
+        }
+    }
+
+    /// The error as issues with codes, the form the CLI and the API report.
+    pub fn issues(&self) -> Vec<ValidationIssue> {
+        match self {
+            StudyError::Parse { issue } => vec![issue.clone()],
+            StudyError::Invalid { issues } => issues.clone(),
+            StudyError::Delta {
+                path,
+                value,
+                source,
+            } => match source {
+                DeltaError::BaselineInvalid { issues }
+                | DeltaError::MakesModelInvalid { issues, .. } => issues
+                    .iter()
+                    .map(|i| ValidationIssue {
+                        path: path.clone(),
+                        code: "delta_makes_model_invalid",
+                        expected: "deltas that leave a valid model at every grid value".into(),
+                        found: format!("at x = {value}: {i}"),
+                    })
+                    .collect(),
+                other => vec![ValidationIssue {
+                    path: path.clone(),
+                    code: "invalid_delta",
+                    expected: "deltas that can be applied at every grid value".into(),
+                    found: format!("at x = {value}: {other}"),
+                }],
+            },
+            StudyError::KeyCollision { path, key } => vec![ValidationIssue {
+                path: path.clone(),
+                code: "key_collision",
+                expected: "analyses with distinct content keys".into(),
+                found: format!("content key {key} of two different analyses"),
+            }],
+        }
+    }
+}
+
+/// One issue as a study error.
+pub(super) fn invalid(
+    path: impl Into<String>,
+    code: &'static str,
+    found: impl ToString,
+    expected: &str,
+) -> StudyError {
+    StudyError::Invalid {
+        issues: vec![ValidationIssue {
+            path: path.into(),
+            code,
+            expected: expected.into(),
+            found: found.to_string(),
+        }],
+    }
+}

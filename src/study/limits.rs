@@ -6,7 +6,7 @@
 
 use std::collections::BTreeMap;
 
-use super::definition::StudyDefinition;
+use super::range::ParameterRange;
 use crate::model::ValidationIssue;
 
 /// Most parameter entries of one study.
@@ -25,7 +25,11 @@ const TOO_LARGE: &str = "too_large";
 const DUPLICATE: &str = "duplicate_entry";
 
 /// Every bound the definition exceeds and every entry that repeats an earlier one.
-pub fn size_issues(study: &StudyDefinition) -> Vec<ValidationIssue> {
+pub fn size_issues<G: serde::Serialize + Copy>(
+    parameters: &[ParameterRange],
+    gusts: &[G],
+    cs25_gradients: Option<usize>,
+) -> Vec<ValidationIssue> {
     let mut out = Vec::new();
     let mut bound = |path: &str, what: &str, limit: usize, found: usize| {
         if found > limit {
@@ -41,19 +45,13 @@ pub fn size_issues(study: &StudyDefinition) -> Vec<ValidationIssue> {
         "$.parameters",
         "parameter entries",
         MAX_PARAMETERS,
-        study.parameters.len(),
+        parameters.len(),
     );
-    bound("$.gusts", "gusts", MAX_GUSTS, study.gusts.len());
-    if let Some(s) = &study.cs25_sweep {
-        bound(
-            "$.cs25_sweep.gradients",
-            "gradients",
-            MAX_GUSTS,
-            s.gradients,
-        );
+    bound("$.gusts", "gusts", MAX_GUSTS, gusts.len());
+    if let Some(gradients) = cs25_gradients {
+        bound("$.cs25_sweep.gradients", "gradients", MAX_GUSTS, gradients);
     }
-    let points: usize = study
-        .parameters
+    let points: usize = parameters
         .iter()
         .enumerate()
         .filter_map(|(i, p)| p.grid(&format!("$.parameters[{i}]")).ok())
@@ -65,22 +63,22 @@ pub fn size_issues(study: &StudyDefinition) -> Vec<ValidationIssue> {
         MAX_DESIGN_POINTS,
         points,
     );
-    let gusts = study.gusts.len() + 2 * study.cs25_sweep.map_or(0, |s| s.gradients);
+    let gust_count = gusts.len() + 2 * cs25_gradients.unwrap_or(0);
     bound(
         "$.parameters",
         "analyses (grid points × gusts × 2 kinematics)",
         MAX_REQUESTED_ANALYSES,
-        points.saturating_mul(gusts).saturating_mul(2),
+        points.saturating_mul(gust_count).saturating_mul(2),
     );
     out.extend(repeated(
         "$.parameters",
-        study.parameters.iter().map(|p| {
+        parameters.iter().map(|p| {
             let mut p = p.clone();
             p.label = None;
             p
         }),
     ));
-    out.extend(repeated("$.gusts", study.gusts.iter().copied()));
+    out.extend(repeated("$.gusts", gusts.iter().copied()));
     out
 }
 

@@ -8,12 +8,17 @@ use std::borrow::Cow;
 use schemars::{JsonSchema, Schema, SchemaGenerator, json_schema};
 use serde::{Deserialize, Serialize};
 
-use super::definition::{MAX_POINTS_PER_PARAMETER, STEP_TOLERANCE, StudyError};
 use super::delta::DeltaTemplate;
+use super::error::StudyError;
 use super::parameter::{GenericParameter, Parameter, ParameterAxis};
 use super::sensitivity::{Grid, Scheme};
 use crate::analysis::Issues;
 use crate::model::{ValidationIssue, coded};
+
+/// Largest |(bound − baseline)/step| − integer accepted as "a whole number of steps".
+pub const STEP_TOLERANCE: f64 = 1e-9;
+/// Most grid points one parameter may expand into.
+pub const MAX_POINTS_PER_PARAMETER: usize = 1001;
 
 /// Longest generic parameter name.
 pub const MAX_NAME_LENGTH: usize = 64;
