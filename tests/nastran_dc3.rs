@@ -325,7 +325,7 @@ fn model_errors_name_file_line_and_card() {
         ),
         (
             "GRID,1\nGRID,2\nCBAR,3,4,1,2,0.,0.,1.\n",
-            "c.bdf:3: CBAR 3: PID 4: no PBAR with this ID",
+            "c.bdf:3: CBAR 3: PID 4: no PBAR or PBARL with this ID",
         ),
         (
             "GRID,1\nCONM2,1,1,,1\n",

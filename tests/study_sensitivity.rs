@@ -349,22 +349,38 @@ fn gbj_study_expands_into_shared_design_points_and_analyses() {
 
 #[test]
 fn identical_analyses_share_keys_and_different_ones_do_not() {
-    // One cheap parameter, the up gust listed twice: the duplicate shares its analyses.
+    // One cheap parameter (wing position, central, ±1 step): 3 design points × 2 gusts × 2
+    // kinematics, nothing shared.
     let mut s = example();
     s.parameters.truncate(2);
     s.parameters.remove(0);
     s.parameters[0].lower = -0.0254;
     s.parameters[0].upper = 0.0254;
-    s.gusts.push(s.gusts[0]);
     let model = gbj(1);
     let a = plan(&s, &model).unwrap();
     assert_eq!(a.design_points.len(), 3);
     assert_eq!(a.analyses.len(), 3 * 2 * 2);
-    assert_eq!(a.requested_analyses, 3 * 3 * 2);
-    assert_eq!(a.shared_count, 6);
-    for dp in 0..3 {
-        assert_eq!(a.mapping[dp][0], a.mapping[dp][2]);
+    assert_eq!(a.requested_analyses, 3 * 2 * 2);
+    assert_eq!(a.shared_count, 0);
+    // The same gust listed twice asks for the same analyses twice: refused at its path.
+    let mut twice = s.clone();
+    twice.gusts.push(twice.gusts[0]);
+    let e = plan(&twice, &model).unwrap_err();
+    assert_eq!(
+        (e.path(), e.issues()[0].code),
+        ("$.gusts[2]", "duplicate_entry")
+    );
+    // A second parameter (engine x, also ±1 step) shares the baseline: its two kinematics under
+    // both gusts are computed once for both parameters.
+    let mut two = example();
+    two.parameters = vec![two.parameters[1].clone(), two.parameters[3].clone()];
+    for p in &mut two.parameters {
+        (p.lower, p.upper) = (-0.0254, 0.0254);
     }
+    let t = plan(&two, &model).unwrap();
+    assert_eq!(t.requested_analyses, 6 * 2 * 2);
+    assert_eq!(t.analyses.len(), 5 * 2 * 2);
+    assert_eq!(t.shared_count, 2 * 2);
     // Re-planning gives the same keys; any change of flight, gust or options changes them.
     let b = plan(&s, &model).unwrap();
     assert_eq!(a.analyses, b.analyses);
