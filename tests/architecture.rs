@@ -256,10 +256,10 @@ impl Graph {
                 break;
             }
         }
-        if let (Some(item), Some(items)) = (rest.get(used), self.reexports.get(&best)) {
-            if let Some(child) = items.get(*item) {
-                return Some(child.clone());
-            }
+        if let (Some(item), Some(items)) = (rest.get(used), self.reexports.get(&best))
+            && let Some(child) = items.get(*item)
+        {
+            return Some(child.clone());
         }
         (!best.is_empty()).then_some(best)
     }

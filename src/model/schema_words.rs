@@ -432,6 +432,21 @@ pub fn describe_value(v: Option<&Value>) -> String {
     }
 }
 
+/// `$.components[1].elements[0]`.
+pub fn path_text(steps: &[Step]) -> String {
+    let mut out = String::from("$");
+    for s in steps {
+        match s {
+            Step::Key(k) => {
+                out.push('.');
+                out.push_str(k);
+            }
+            Step::Index(i) => out.push_str(&format!("[{i}]")),
+        }
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -469,19 +484,4 @@ mod tests {
         assert_eq!(describe_value(Some(&json!("x"))), "\"x\" (a string)");
         assert_eq!(describe_value(Some(&json!([1, 2]))), "an array of 2 items");
     }
-}
-
-/// `$.components[1].elements[0]`.
-pub fn path_text(steps: &[Step]) -> String {
-    let mut out = String::from("$");
-    for s in steps {
-        match s {
-            Step::Key(k) => {
-                out.push('.');
-                out.push_str(k);
-            }
-            Step::Index(i) => out.push_str(&format!("[{i}]")),
-        }
-    }
-    out
 }
