@@ -35,18 +35,19 @@ fn model_of(r: &sqlx::any::AnyRow) -> Result<ModelRow, sqlx::Error> {
     })
 }
 
+/// Stores a canonical document under its content hash; a no-op when it is there.
+const INSERT_DOCUMENT: &str = "INSERT INTO model_documents (hash, document, bytes) \
+     VALUES ($1, $2, $3) ON CONFLICT (hash) DO NOTHING";
+
 impl Store {
     /// Stores a canonical document under its content hash (no-op when present).
     pub async fn ensure_document(&self, hash: &str, document: &str) -> Result<(), StoreError> {
-        sqlx::query(
-            "INSERT INTO model_documents (hash, document, bytes) VALUES ($1, $2, $3) \
-             ON CONFLICT (hash) DO NOTHING",
-        )
-        .bind(hash)
-        .bind(document)
-        .bind(document.len() as i64)
-        .execute(self.pool())
-        .await?;
+        sqlx::query(INSERT_DOCUMENT)
+            .bind(hash)
+            .bind(document)
+            .bind(document.len() as i64)
+            .execute(self.pool())
+            .await?;
         Ok(())
     }
 
@@ -70,15 +71,12 @@ impl Store {
         summary: &str,
     ) -> Result<StoredModel, StoreError> {
         let mut tx = self.pool().begin().await?;
-        sqlx::query(
-            "INSERT INTO model_documents (hash, document, bytes) VALUES ($1, $2, $3) \
-             ON CONFLICT (hash) DO NOTHING",
-        )
-        .bind(hash)
-        .bind(document)
-        .bind(document.len() as i64)
-        .execute(&mut *tx)
-        .await?;
+        sqlx::query(INSERT_DOCUMENT)
+            .bind(hash)
+            .bind(document)
+            .bind(document.len() as i64)
+            .execute(&mut *tx)
+            .await?;
         let inserted = sqlx::query(
             "INSERT INTO models (id, tenant_id, hash, name, summary, created_at) \
              VALUES ($1, $2, $3, $4, $5, $6) ON CONFLICT (tenant_id, hash) DO NOTHING",
