@@ -266,6 +266,8 @@ fn trim_about(
             vec![0.0; system.control_count()],
         ),
     };
+    // The jig, the linear equations' expansion point (built once per trim).
+    let reference = Configuration::reference(lin);
     // Linear trims take the exact jig operator, nonlinear ones differences at the current shape.
     let colouring = (kinematics == Kinematics::Nonlinear).then(|| StripColouring::new(system));
     let mut worst = f64::INFINITY;
@@ -301,6 +303,7 @@ fn trim_about(
             &case,
             &steady.flow,
             colouring.as_ref(),
+            &reference,
         )?;
         // The roll reaction is reported, not enforced (it vanishes for a symmetric aircraft).
         worst = r

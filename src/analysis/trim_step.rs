@@ -68,10 +68,10 @@ pub(super) fn equations(
     case: &LoadCase,
     flow: &[Vector3<f64>],
     colouring: Option<&StripColouring>,
+    reference: &Configuration,
 ) -> Result<TrimEquations, TrimError> {
     let s: &NonlinearStructure = &system.structure;
     let lin = &s.linear;
-    let reference = Configuration::reference(lin);
     let static_c = IterationCoefficients {
         step: f64::INFINITY,
         beta_p: 0.0,
@@ -91,7 +91,7 @@ pub(super) fn equations(
         Kinematics::Linear => {
             let q = linear_q(s, state);
             let kq = lin.stiffness.as_ref() * faer::Mat::from_fn(q.len(), 1, |i, _| q[i]);
-            let ext = s.external_loads(&reference, case, 1.0, false);
+            let ext = s.external_loads(reference, case, 1.0, false);
             let values = s.stiffness_values();
             let k_max = values.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
             let q_max = lin.positions.iter().fold(1.0_f64, |m, x| m.max(x.amax()));
