@@ -90,11 +90,7 @@ pub fn analysis_provenance(request: &AnalysisRequest, model_hash: &str) -> Prove
         model: ModelSource::Path(model_hash.to_string()),
         ..request.clone()
     };
-    Provenance {
-        code_version: code_version(),
-        model_hash: model_hash.to_string(),
-        request_hash: document_hash(&by_hash),
-    }
+    provenance(&by_hash, model_hash)
 }
 
 /// What a study's results were computed from (the CLI and the service alike).
@@ -103,9 +99,14 @@ pub fn study_provenance(study: &StudyDefinition, model_hash: &str) -> Provenance
         model: ModelSource::Path(model_hash.to_string()),
         ..study.clone()
     };
+    provenance(&by_hash, model_hash)
+}
+
+/// A document that names its model by `model_hash`, hashed with the code version.
+fn provenance(by_hash: &impl Serialize, model_hash: &str) -> Provenance {
     Provenance {
         code_version: code_version(),
         model_hash: model_hash.to_string(),
-        request_hash: document_hash(&by_hash),
+        request_hash: document_hash(by_hash),
     }
 }
