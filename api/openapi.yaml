@@ -311,8 +311,8 @@ paths:
         - { name: status, in: query, schema: { $ref: "#/components/schemas/StudyStatus" } }
         - { name: model_id, in: query, schema: { type: string } }
         - { name: parameter, in: query, description: "A parameter the study varies (e.g. wing_stiffness).", schema: { type: string } }
-        - { name: since, in: query, description: "Created at or after (Unix ms).", schema: { type: integer } }
-        - { name: until, in: query, description: "Created before (Unix ms).", schema: { type: integer } }
+        - { name: since, in: query, description: "Created at or after: an RFC 3339 date-time or Unix milliseconds.", schema: { type: string } }
+        - { name: until, in: query, description: "Created before: an RFC 3339 date-time or Unix milliseconds.", schema: { type: string } }
         - $ref: "#/components/parameters/limit"
         - $ref: "#/components/parameters/offset"
       responses:
@@ -598,7 +598,7 @@ components:
         id: { type: string }
         name: { type: string }
         content_hash: { type: string, description: SHA-256 of the canonical SI document. }
-        created_at: { type: integer, description: Unix ms. }
+        created_at: { type: string, format: date-time, description: "RFC 3339, UTC." }
         summary: { $ref: "#/components/schemas/ModelSummary" }
         import_warnings:
           type: array
@@ -645,9 +645,9 @@ components:
         kinematics: { type: string, enum: [linear, nonlinear] }
         status: { $ref: "#/components/schemas/RunStatus" }
         attempts: { type: integer, description: Claims by workers (more than one after a worker died). }
-        created_at: { type: integer }
-        started_at: { type: [integer, "null"] }
-        finished_at: { type: [integer, "null"] }
+        created_at: { type: string, format: date-time }
+        started_at: { type: [string, "null"], format: date-time }
+        finished_at: { type: [string, "null"], format: date-time }
         error: { type: string, description: The stated reason of a failed run. }
         result: { $ref: "#/components/schemas/RunResult" }
     RunResult:
@@ -763,7 +763,7 @@ components:
         id: { type: string }
         model_id: { type: string }
         status: { type: string, enum: [queued, running, done, failed, cancelled] }
-        created_at: { type: integer }
+        created_at: { type: string, format: date-time }
         request: { $ref: "#/components/schemas/AnalysisRequest" }
         runs: { type: array, items: { $ref: "#/components/schemas/Run" } }
         nonlinear_increment: { type: array, items: { $ref: "#/components/schemas/Increment" } }
@@ -826,8 +826,8 @@ components:
         parameters: { type: array, items: { type: string } }
         total_runs: { type: integer, description: Unique analyses of the plan. }
         shared_runs: { type: integer, description: Analyses shared between design points of the plan or reused from the tenant's earlier runs. }
-        created_at: { type: integer }
-        finished_at: { type: [integer, "null"] }
+        created_at: { type: string, format: date-time }
+        finished_at: { type: [string, "null"], format: date-time }
         progress: { $ref: "#/components/schemas/Progress" }
         error: { type: string }
     StudyList:

@@ -264,9 +264,14 @@ fn bad_input(database_url: &str) {
     let (s, v) = api.get(&format!("/v1/studies/{sid}/sensitivities"));
     assert_eq!((s, error_of(&v).0), (409, "no_results"));
     // Date and status filters of the listing.
-    let created = queued["created_at"].as_i64().expect("created_at");
+    // Timestamps are RFC 3339 in UTC; a filter takes the same text or Unix milliseconds.
+    let created = queued["created_at"].as_str().expect("created_at is RFC 3339 text");
+    assert!(created.ends_with('Z') && created.contains('T'), "{created}");
     assert_eq!(api.ok(&format!("/v1/studies?since={created}"))["total"], 1);
+    assert_eq!(api.ok("/v1/studies?since=0")["total"], 1);
     assert_eq!(api.ok(&format!("/v1/studies?until={created}"))["total"], 0);
+    let (s, v) = api.get("/v1/studies?since=yesterday");
+    assert_eq!((s, error_of(&v).0), (400, "invalid_query"), "{v}");
     assert_eq!(api.ok("/v1/studies?status=cancelled")["total"], 1);
     assert_eq!(api.ok("/v1/studies?status=running")["total"], 0);
     assert_eq!(api.ok("/v1/runs?status=cancelled")["total"], 12);

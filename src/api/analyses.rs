@@ -13,6 +13,7 @@ use super::AppState;
 use super::error::{ApiError, ApiResult};
 use super::extract::{Caller, Id, JsonText, QueryParams, page};
 use super::models::{blocking, store_model};
+use super::timestamp::rfc3339;
 use crate::analysis::{AnalysisRequest, ModelSource};
 use crate::jobs::{analysis_runs, check_pitch_control, read_analysis};
 use crate::model::StickModel;
@@ -116,9 +117,9 @@ pub fn run_view(r: &RunRow) -> Value {
         "kinematics": r.kinematics,
         "status": r.status,
         "attempts": r.attempts,
-        "created_at": r.created_at,
-        "started_at": r.started_at,
-        "finished_at": r.finished_at,
+        "created_at": rfc3339(r.created_at),
+        "started_at": r.started_at.and_then(rfc3339),
+        "finished_at": r.finished_at.and_then(rfc3339),
     });
     if let Some(e) = &r.error {
         v["error"] = json!(e);
@@ -139,7 +140,7 @@ async fn analysis_view(store: &Store, tenant: &str, id: &str) -> ApiResult<Value
         "id": a.id,
         "model_id": a.model_id,
         "status": status,
-        "created_at": a.created_at,
+        "created_at": rfc3339(a.created_at),
         "request": serde_json::from_str::<Value>(&a.request).unwrap_or(Value::Null),
         "runs": a.runs.iter().map(run_view).collect::<Vec<_>>(),
     });

@@ -14,6 +14,7 @@ mod ops;
 mod queries;
 mod server;
 mod studies;
+mod timestamp;
 
 use std::sync::Arc;
 

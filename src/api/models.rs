@@ -42,7 +42,7 @@ pub fn model_view(row: &ModelRow, with_summary: bool) -> Value {
         "id": row.id,
         "name": row.name,
         "content_hash": row.content_hash,
-        "created_at": row.created_at,
+        "created_at": super::timestamp::rfc3339(row.created_at),
     });
     if with_summary {
         v["summary"] = serde_json::from_str(&row.summary).unwrap_or(Value::Null);

@@ -19,6 +19,7 @@ use super::analyses::{quota_error, resolve_model, stored_model};
 use super::error::{ApiError, ApiResult};
 use super::extract::{Caller, Id, JsonText, QueryParams, page, status_filter};
 use super::models::blocking;
+use super::timestamp::{instant_filter, rfc3339};
 use crate::analysis::ModelSource;
 use crate::jobs::{read_study, study_runs};
 use crate::store::{NewStudy, Store, StudyFilter, StudyRow, StudyStatus};
@@ -73,8 +74,8 @@ async fn study_view(store: &Store, study: &StudyRow) -> ApiResult<Value> {
         "parameters": serde_json::from_str::<Value>(&study.parameters).unwrap_or(Value::Null),
         "total_runs": study.total_runs,
         "shared_runs": study.shared_runs,
-        "created_at": study.created_at,
-        "finished_at": study.finished_at,
+        "created_at": rfc3339(study.created_at),
+        "finished_at": study.finished_at.and_then(rfc3339),
         "progress": progress,
     });
     if let Some(e) = &study.error {
@@ -105,10 +106,10 @@ pub struct ListQuery {
     pub status: Option<String>,
     pub model_id: Option<String>,
     pub parameter: Option<String>,
-    /// Created at or after, Unix ms.
-    pub since: Option<i64>,
-    /// Created before, Unix ms.
-    pub until: Option<i64>,
+    /// Created at or after: RFC 3339 or Unix ms.
+    pub since: Option<String>,
+    /// Created before: RFC 3339 or Unix ms.
+    pub until: Option<String>,
     pub limit: Option<i64>,
     pub offset: Option<i64>,
 }
@@ -128,8 +129,8 @@ pub async fn list(
         status,
         model_id: q.model_id,
         parameter: q.parameter,
-        since: q.since,
-        until: q.until,
+        since: instant_filter(q.since.as_deref(), "since")?,
+        until: instant_filter(q.until.as_deref(), "until")?,
     };
     let (rows, total) = s.store.studies(&tenant.id, &filter, page).await?;
     let mut items = Vec::with_capacity(rows.len());

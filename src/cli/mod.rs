@@ -23,6 +23,7 @@ mod plot;
 mod run;
 mod service;
 mod study;
+mod table;
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -150,6 +151,8 @@ pub enum CliError {
     },
     #[error(transparent)]
     Json(#[from] serde_json::Error),
+    #[error("writing CSV: {0}")]
+    Csv(#[from] csv::Error),
     #[error(transparent)]
     Summary(#[from] flexloads::analysis::SummaryError),
     #[error("benchmark failed: {0}")]

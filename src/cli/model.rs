@@ -108,18 +108,20 @@ fn render_table(s: &ModelSummary) -> String {
         "counts           {} components, {} nodes, {} elements, {} masses, {} links, {} DOFs",
         c.components, c.nodes, c.elements, c.lumped_masses, c.rigid_links, c.dofs
     );
-    let _ = writeln!(out, "\n mode   ω [rad/s]    f [Hz]   description");
+    let mut modes = super::table::table(&["mode", "ω [rad/s]", "f [Hz]", "description"], &[0, 1, 2]);
     for m in &s.modes {
         let corr = m
             .description
             .mirror_correlation
             .map_or(String::new(), |c| format!("  (mirror {c:+.4})"));
-        let _ = writeln!(
-            out,
-            "{:>5} {:>11.4} {:>9.4}   {}{}",
-            m.index, m.omega, m.frequency_hz, m.description.text, corr
-        );
+        modes.add_row(vec![
+            m.index.to_string(),
+            format!("{:.4}", m.omega),
+            format!("{:.4}", m.frequency_hz),
+            format!("{}{corr}", m.description.text),
+        ]);
     }
+    let _ = writeln!(out, "\n{modes}");
     if !s.warnings.is_empty() {
         let _ = writeln!(out, "\nwarnings");
         for w in &s.warnings {

@@ -1,7 +1,10 @@
-//! Hand-written SVG charts for the CLI's figures: line charts (time histories, sweeps with an
-//! allowable band) and horizontal bar charts (rankings). No dependency, readable output.
+//! The CLI's figures as SVG, drawn by `plotters`: line charts (time histories, sweeps with an
+//! allowable band) and horizontal bar charts (rankings). Axis ticks fall on round numbers
+//! (1, 2, 5 × 10ᵏ), every axis carries its quantity and unit, the legend sits on a white box.
 
-use std::fmt::Write as _;
+use plotters::coord::Shift;
+use plotters::element::DashedPathElement;
+use plotters::prelude::*;
 
 /// How a series is drawn.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -30,21 +33,41 @@ pub struct LineChart {
     pub band: Vec<(f64, f64, f64)>,
 }
 
-const W: f64 = 820.0;
-const H: f64 = 500.0;
-const M: f64 = 80.0;
-const COLOURS: [&str; 6] = [
-    "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf",
+const SIZE: (u32, u32) = (820, 500);
+const COLOURS: [RGBColor; 6] = [
+    RGBColor(0x1f, 0x77, 0xb4),
+    RGBColor(0xd6, 0x27, 0x28),
+    RGBColor(0x2c, 0xa0, 0x2c),
+    RGBColor(0x94, 0x67, 0xbd),
+    RGBColor(0xff, 0x7f, 0x0e),
+    RGBColor(0x17, 0xbe, 0xcf),
 ];
+const FONT: &str = "sans-serif";
 
-fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
+/// Draws into an SVG string; a drawing error (none is expected for a string backend) leaves
+/// the figure as far as it got, with the error as an XML comment.
+fn svg(draw: impl FnOnce(&DrawingArea<SVGBackend, Shift>) -> Result<(), String>) -> String {
+    let mut out = String::new();
+    let result = {
+        let root = SVGBackend::with_string(&mut out, SIZE).into_drawing_area();
+        root.fill(&WHITE)
+            .map_err(|e| e.to_string())
+            .and_then(|()| draw(&root))
+            .and_then(|()| root.present().map_err(|e| e.to_string()))
+    };
+    if let Err(e) = result {
+        out.push_str(&format!("<!-- drawing failed: {} -->\n", e.replace("--", "- -")));
+    }
+    out
 }
 
 impl LineChart {
     pub fn svg(&self) -> String {
+        svg(|root| self.draw(root))
+    }
+
+    fn draw(&self, root: &DrawingArea<SVGBackend, Shift>) -> Result<(), String> {
+        let err = |e: DrawingAreaErrorKind<_>| e.to_string();
         let xs = self
             .series
             .iter()
@@ -57,75 +80,79 @@ impl LineChart {
             .chain(self.band.iter().flat_map(|b| [b.1, b.2]));
         let (x0, x1) = range(xs);
         let (y0, y1) = range(ys);
-        let x = |v: f64| M + (W - 2.0 * M) * (v - x0) / (x1 - x0);
-        let y = |v: f64| H - M - (H - 2.0 * M) * (v - y0) / (y1 - y0);
-        let mut out = header(&self.title);
-        axes(
-            &mut out,
-            (x0, x1),
-            (y0, y1),
-            &x,
-            &y,
-            &self.x_label,
-            &self.y_label,
-        );
+        let mut chart = ChartBuilder::on(root)
+            .caption(&self.title, (FONT, 16))
+            .margin(12)
+            .x_label_area_size(44)
+            .y_label_area_size(84)
+            .build_cartesian_2d(x0..x1, y0..y1)
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .x_desc(&self.x_label)
+            .y_desc(&self.y_label)
+            .x_labels(7)
+            .y_labels(7)
+            .y_label_formatter(&|v| tick_label(*v))
+            .x_label_formatter(&|v| tick_label(*v))
+            .light_line_style(WHITE)
+            .bold_line_style(RGBColor(0xe4, 0xe4, 0xe4))
+            .label_style((FONT, 12))
+            .draw()
+            .map_err(err)?;
         if !self.band.is_empty() {
-            let upper: Vec<String> = self
+            let outline: Vec<(f64, f64)> = self
                 .band
                 .iter()
-                .map(|b| format!("{:.2},{:.2}", x(b.0), y(b.2)))
+                .map(|b| (b.0, b.2))
+                .chain(self.band.iter().rev().map(|b| (b.0, b.1)))
                 .collect();
-            let lower: Vec<String> = self
-                .band
-                .iter()
-                .rev()
-                .map(|b| format!("{:.2},{:.2}", x(b.0), y(b.1)))
-                .collect();
-            let _ = writeln!(
-                out,
-                "<polygon fill=\"#2ca02c\" fill-opacity=\"0.15\" stroke=\"none\" points=\"{} {}\"/>",
-                upper.join(" "),
-                lower.join(" ")
-            );
+            chart
+                .draw_series(std::iter::once(Polygon::new(
+                    outline,
+                    COLOURS[2].mix(0.15).filled(),
+                )))
+                .map_err(err)?
+                .label("allowable band")
+                .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 22, y + 5)], COLOURS[2].mix(0.15).filled()));
         }
         for (i, s) in self.series.iter().enumerate() {
-            let c = COLOURS[i % COLOURS.len()];
-            let points: Vec<String> = s
-                .points
-                .iter()
-                .map(|p| format!("{:.2},{:.2}", x(p.0), y(p.1)))
-                .collect();
-            let (width, dash) = match s.style {
-                Style::Solid => ("2", ""),
-                Style::Dashed => ("2", " stroke-dasharray=\"7 4\""),
-                Style::Markers => ("1", ""),
-            };
-            let _ = writeln!(
-                out,
-                "<polyline fill=\"none\" stroke=\"{c}\" stroke-width=\"{width}\"{dash} points=\"{}\"/>",
-                points.join(" ")
-            );
-            if s.style == Style::Markers {
-                for p in &s.points {
-                    let _ = writeln!(
-                        out,
-                        "<circle cx=\"{:.2}\" cy=\"{:.2}\" r=\"3.5\" fill=\"{c}\"/>",
-                        x(p.0),
-                        y(p.1)
-                    );
+            let colour = COLOURS[i % COLOURS.len()];
+            let line = colour.stroke_width(if s.style == Style::Markers { 1 } else { 2 });
+            match s.style {
+                Style::Solid | Style::Markers => {
+                    chart
+                        .draw_series(LineSeries::new(s.points.iter().copied(), line))
+                        .map_err(err)?
+                        .label(&s.name)
+                        .legend(move |(x, y)| {
+                            PathElement::new(vec![(x, y), (x + 22, y)], colour.stroke_width(3))
+                        });
+                }
+                Style::Dashed => {
+                    chart
+                        .draw_series(DashedLineSeries::new(s.points.iter().copied(), 7, 4, line))
+                        .map_err(err)?
+                        .label(&s.name)
+                        .legend(move |(x, y)| {
+                            DashedPathElement::new([(x, y), (x + 22, y)], 7, 4, colour.stroke_width(3))
+                        });
                 }
             }
-            let (lx, ly, name) = (W - M - 170.0, M + 8.0 + 18.0 * i as f64, escape(&s.name));
-            let _ = writeln!(
-                out,
-                "<line x1=\"{lx}\" x2=\"{x2}\" y1=\"{ly}\" y2=\"{ly}\" stroke=\"{c}\" stroke-width=\"3\"{dash}/><text x=\"{tx}\" y=\"{ty}\" fill=\"{c}\">{name}</text>",
-                x2 = lx + 25.0,
-                tx = lx + 30.0,
-                ty = ly + 4.0
-            );
+            if s.style == Style::Markers {
+                chart
+                    .draw_series(s.points.iter().map(|&p| Circle::new(p, 3.5, colour.filled())))
+                    .map_err(err)?;
+            }
         }
-        out.push_str("</svg>\n");
-        out
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .background_style(WHITE.mix(0.85))
+            .border_style(RGBColor(0xb0, 0xb0, 0xb0))
+            .label_font((FONT, 12))
+            .draw()
+            .map_err(err)
     }
 }
 
@@ -141,66 +168,107 @@ pub struct BarChart {
 
 impl BarChart {
     pub fn svg(&self) -> String {
-        let left = 230.0;
-        let top = M;
-        let bar_h = ((H - 2.0 * M) / self.bars.len().max(1) as f64).min(40.0);
+        svg(|root| self.draw(root))
+    }
+
+    fn draw(&self, root: &DrawingArea<SVGBackend, Shift>) -> Result<(), String> {
+        let err = |e: DrawingAreaErrorKind<_>| e.to_string();
+        let n = self.bars.len().max(1);
         let max = self
             .bars
             .iter()
             .map(|b| b.1)
             .chain(self.reference.iter().map(|r| r.1))
-            .fold(0.0_f64, f64::max)
-            .max(f64::MIN_POSITIVE);
-        let x = |v: f64| left + (W - left - M) * v / max;
-        let mut out = header(&self.title);
-        for (i, (label, v)) in self.bars.iter().enumerate() {
-            let yy = top + bar_h * i as f64;
-            let _ = writeln!(
-                out,
-                "<rect x=\"{left}\" y=\"{:.1}\" width=\"{:.1}\" height=\"{:.1}\" fill=\"{}\"/>",
-                yy + 4.0,
-                (x(*v) - left).max(0.5),
-                bar_h - 8.0,
-                COLOURS[0]
-            );
-            let _ = writeln!(
-                out,
-                "<text x=\"10\" y=\"{:.1}\">{}</text><text x=\"{:.1}\" y=\"{:.1}\">{v:.4}</text>",
-                yy + bar_h / 2.0 + 4.0,
-                escape(label),
-                x(*v) + 6.0,
-                yy + bar_h / 2.0 + 4.0
-            );
-        }
+            .filter(|v| v.is_finite())
+            .fold(0.0_f64, f64::max);
+        let top = if max > 0.0 { 1.12 * max } else { 1.0 };
+        let names: Vec<&str> = self.bars.iter().map(|b| b.0.as_str()).collect();
+        let mut chart = ChartBuilder::on(root)
+            .caption(&self.title, (FONT, 16))
+            .margin(12)
+            .x_label_area_size(44)
+            .y_label_area_size(200)
+            .build_cartesian_2d(0.0..top, (0..n).into_segmented())
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .x_desc(&self.value_label)
+            .x_labels(7)
+            .x_label_formatter(&|v| tick_label(*v))
+            .y_labels(n)
+            .y_label_formatter(&|v| match v {
+                SegmentValue::CenterOf(i) => names.get(*i).map_or_else(String::new, |s| (*s).to_owned()),
+                _ => String::new(),
+            })
+            .disable_y_mesh()
+            .light_line_style(WHITE)
+            .bold_line_style(RGBColor(0xe4, 0xe4, 0xe4))
+            .label_style((FONT, 12))
+            .draw()
+            .map_err(err)?;
+        chart
+            .draw_series(self.bars.iter().enumerate().map(|(i, (_, v))| {
+                let v = if v.is_finite() { v.max(0.0) } else { 0.0 };
+                let mut bar = Rectangle::new(
+                    [(0.0, SegmentValue::Exact(i)), (v, SegmentValue::Exact(i + 1))],
+                    COLOURS[0].filled(),
+                );
+                bar.set_margin(4, 4, 0, 0);
+                bar
+            }))
+            .map_err(err)?;
+        chart
+            .draw_series(self.bars.iter().enumerate().map(|(i, (_, v))| {
+                Text::new(
+                    format!("{v:.4}"),
+                    (v.max(0.0) + 0.01 * top, SegmentValue::CenterOf(i)),
+                    (FONT, 12),
+                )
+            }))
+            .map_err(err)?;
         if let Some((name, v)) = &self.reference {
-            let _ = writeln!(
-                out,
-                "<line x1=\"{0:.1}\" x2=\"{0:.1}\" y1=\"{top}\" y2=\"{1:.1}\" stroke=\"#d62728\" stroke-dasharray=\"6 4\"/><text x=\"{0:.1}\" y=\"{2:.1}\" fill=\"#d62728\">{3}</text>",
-                x(*v),
-                top + bar_h * self.bars.len() as f64,
-                top - 8.0,
-                escape(name)
-            );
+            let red = COLOURS[1];
+            chart
+                .draw_series(DashedLineSeries::new(
+                    [(*v, SegmentValue::Exact(0)), (*v, SegmentValue::Exact(n))],
+                    6,
+                    4,
+                    red.stroke_width(2),
+                ))
+                .map_err(err)?
+                .label(name)
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], red.stroke_width(2)));
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::LowerRight)
+                .background_style(WHITE.mix(0.85))
+                .border_style(RGBColor(0xb0, 0xb0, 0xb0))
+                .label_font((FONT, 12))
+                .draw()
+                .map_err(err)?;
         }
-        let _ = writeln!(
-            out,
-            "<text x=\"{}\" y=\"{}\">{}</text>",
-            W / 2.0,
-            H - 25.0,
-            escape(&self.value_label)
-        );
-        out.push_str("</svg>\n");
-        out
+        Ok(())
     }
 }
 
-fn header(title: &str) -> String {
-    format!(
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{W}\" height=\"{H}\" font-family=\"sans-serif\" font-size=\"13\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n<text x=\"{M}\" y=\"32\" font-size=\"16\">{}</text>\n",
-        escape(title)
-    )
+/// A tick value without the round-off of its computation (0.30000000000000004 → 0.3) and in
+/// scientific notation only where plain digits would be long.
+fn tick_label(v: f64) -> String {
+    if v == 0.0 {
+        return "0".into();
+    }
+    let rounded = format!("{v:.10e}").parse::<f64>().unwrap_or(v);
+    let magnitude = rounded.abs();
+    if (1e-3..1e6).contains(&magnitude) {
+        let text = format!("{rounded:.6}");
+        text.trim_end_matches('0').trim_end_matches('.').to_owned()
+    } else {
+        let text = format!("{rounded:e}");
+        text.replace("e", "×10^")
+    }
 }
 
+/// The data range with 4 % padding; a flat or empty range gets a unit-sized window.
 fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     let (lo, hi) = values
         .filter(|v| v.is_finite())
@@ -217,45 +285,57 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     }
 }
 
-fn axes(
-    out: &mut String,
-    (x0, x1): (f64, f64),
-    (y0, y1): (f64, f64),
-    x: &dyn Fn(f64) -> f64,
-    y: &dyn Fn(f64) -> f64,
-    x_label: &str,
-    y_label: &str,
-) {
-    let _ = writeln!(
-        out,
-        "<line x1=\"{M}\" y1=\"{0}\" x2=\"{1}\" y2=\"{0}\" stroke=\"black\"/><line x1=\"{M}\" y1=\"{M}\" x2=\"{M}\" y2=\"{0}\" stroke=\"black\"/>",
-        H - M,
-        W - M
-    );
-    for k in 0..=5 {
-        let v = y0 + (y1 - y0) * k as f64 / 5.0;
-        let _ = writeln!(
-            out,
-            "<line x1=\"{M}\" x2=\"{}\" y1=\"{1:.1}\" y2=\"{1:.1}\" stroke=\"#e4e4e4\"/><text x=\"4\" y=\"{2:.1}\">{v:.4e}</text>",
-            W - M,
-            y(v),
-            y(v) + 4.0
-        );
-        let t = x0 + (x1 - x0) * k as f64 / 5.0;
-        let _ = writeln!(
-            out,
-            "<text x=\"{:.1}\" y=\"{}\">{t:.4}</text>",
-            x(t) - 14.0,
-            H - M + 20.0
-        );
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The tick labels of the x axis: the texts plotters centres under the plot area.
+    fn tick_texts(svg: &str) -> Vec<String> {
+        svg.split("<text")
+            .skip(1)
+            .filter_map(|t| t.split('>').nth(1)?.split('<').next().map(str::to_owned))
+            .collect()
     }
-    let _ = writeln!(
-        out,
-        "<text x=\"{}\" y=\"{}\">{}</text><text x=\"6\" y=\"{}\">{}</text>",
-        W / 2.0 - 40.0,
-        H - 30.0,
-        escape(x_label),
-        M - 20.0,
-        escape(y_label)
-    );
+
+    #[test]
+    fn ticks_fall_on_round_numbers_and_labels_carry_units() {
+        let chart = LineChart {
+            title: "t".into(),
+            x_label: "time [s]".into(),
+            y_label: "M [N·m]".into(),
+            series: vec![Series {
+                name: "linear".into(),
+                points: (0..=40).map(|i| (0.0137 * i as f64, 1.234e6 * (0.3 * i as f64).sin())).collect(),
+                style: Style::Solid,
+            }],
+            band: Vec::new(),
+        };
+        let svg = chart.svg();
+        assert!(svg.contains("time [s]") && svg.contains("M [N·m]"), "{svg}");
+        let labels = tick_texts(&svg);
+        let numbers: Vec<f64> = labels.iter().filter_map(|t| t.parse::<f64>().ok()).collect();
+        // The x axis (time) comes first in the mesh's labels: consecutive values of one axis.
+        let x: Vec<f64> = numbers.iter().copied().filter(|v| *v >= 0.0 && *v <= 0.6).collect();
+        assert!(x.len() >= 4, "{labels:?}");
+        let step = x[1] - x[0];
+        let mantissa = step / 10f64.powf(step.log10().floor());
+        assert!(
+            [1.0, 2.0, 5.0].iter().any(|m| (mantissa - m).abs() < 1e-9),
+            "step {step} of {x:?}"
+        );
+        for v in &x {
+            let k = v / step;
+            assert!((k - k.round()).abs() < 1e-9, "tick {v} is not a multiple of {step}");
+        }
+    }
+
+    #[test]
+    fn tick_labels_drop_round_off() {
+        assert_eq!(tick_label(0.30000000000000004), "0.3");
+        assert_eq!(tick_label(-2.0), "-2");
+        assert_eq!(tick_label(0.0), "0");
+        assert_eq!(tick_label(250_000.0), "250000");
+        assert_eq!(tick_label(2.5e6), "2.5×10^6");
+        assert_eq!(tick_label(2.0e7), "2×10^7");
+    }
 }

@@ -1,7 +1,6 @@
 //! `flexloads run ANALYSIS.json`: one trimmed gust analysis, linear and/or nonlinear; JSON result
 //! on stdout, optional CSV time histories and an SVG of the root bending moment histories.
 
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -94,7 +93,7 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
     }
     outln!("{}", serde_json::to_string_pretty(&out)?);
     if let Some(path) = &args.csv {
-        write(path, &csv(&histories))?;
+        write(path, &csv(&histories)?)?;
     }
     if let Some(path) = &args.plot {
         write(path, &svg(&histories, &args.station, model.model()))?;
@@ -116,9 +115,10 @@ fn write(path: &Path, text: &str) -> Result<(), CliError> {
 }
 
 /// Columns: time, then per run the out-of-plane bending moment, torsion and shear of every
-/// station, the rigid-body states, the tip deflections and the downwash at the tail.
-fn csv(histories: &[GustResponse]) -> String {
-    let mut out = String::from("time_s");
+/// station, the rigid-body states, the tip deflections and the downwash at the tail; numbers in
+/// full (shortest round-trip form).
+fn csv(histories: &[GustResponse]) -> Result<String, CliError> {
+    let mut header = vec!["time_s".to_owned()];
     let mut columns: Vec<&[f64]> = Vec::new();
     for h in histories {
         let k = format!("{:?}", h.kinematics).to_lowercase();
@@ -128,33 +128,34 @@ fn csv(histories: &[GustResponse]) -> String {
                 ("torsion", "Nm", &s.torsion),
                 ("shear", "N", &s.shear),
             ] {
-                let _ = write!(out, ",{k}_{}_{q}_{unit}", s.name);
+                header.push(format!("{k}_{}_{q}_{unit}", s.name));
                 columns.push(values);
             }
         }
         for (q, unit, values) in h.rigid_body.series() {
-            let _ = write!(out, ",{k}_{q}_{unit}");
+            header.push(format!("{k}_{q}_{unit}"));
             columns.push(values);
         }
         for t in &h.tips {
-            let _ = write!(out, ",{k}_{}_deflection_m", t.name);
+            header.push(format!("{k}_{}_deflection_m", t.name));
             columns.push(&t.deflection);
         }
         if !h.tail_downwash.is_empty() {
-            let _ = write!(out, ",{k}_tail_downwash_rad");
+            header.push(format!("{k}_tail_downwash_rad"));
             columns.push(&h.tail_downwash);
         }
     }
-    out.push('\n');
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(&header)?;
     let n = histories.iter().map(|h| h.times.len()).min().unwrap_or(0);
     for i in 0..n {
-        let _ = write!(out, "{:.6}", histories[0].times[i]);
-        for c in &columns {
-            let _ = write!(out, ",{:.6e}", c[i]);
-        }
-        out.push('\n');
+        let row: Vec<f64> = std::iter::once(histories[0].times[i])
+            .chain(columns.iter().map(|c| c[i]))
+            .collect();
+        w.serialize(row)?;
     }
-    out
+    let bytes = w.into_inner().map_err(|e| CliError::Csv(e.into_error().into()))?;
+    Ok(String::from_utf8_lossy(&bytes).into_owned())
 }
 
 /// Bending-moment history at one station, one line per run (the paper's Fig. 4).

@@ -2,10 +2,8 @@
 //! JSON, CSV and the paper's figures (Figs. 5–19 peaks vs parameter, 20–25 Δ with its
 //! local-linear prediction and allowable band, 26 ranking).
 
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::time::Instant;
 
 use clap::Args;
 use flexloads::jobs::{
@@ -13,11 +11,13 @@ use flexloads::jobs::{
     study_results,
 };
 use flexloads::study::{MonitorResults, ParameterResult, SeriesResult};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde_json::json;
 
 use super::CliError;
 use super::input::{read_bytes, rejected, resolve_model};
 use super::plot::{BarChart, LineChart, Series, Style};
+use super::table::table as text_table;
 
 #[derive(Debug, Args)]
 pub struct StudyArgs {
@@ -59,14 +59,7 @@ pub fn run(args: &StudyArgs) -> Result<ExitCode, CliError> {
         planned.shared_count,
         threads
     );
-    let start = Instant::now();
-    let progress = |done: usize, total: usize| {
-        let elapsed = start.elapsed().as_secs_f64();
-        let eta = elapsed / done as f64 * (total - done) as f64;
-        eprint!("\r  design points {done}/{total}  elapsed {elapsed:5.1} s  ETA {eta:5.1} s ");
-    };
-    let run = run_study(&planned, threads, progress);
-    eprintln!();
+    let run = run_study(&planned, threads, progress_bar());
     let mut results = match study_results(&planned, &run) {
         Ok(r) => r,
         Err(e) => {
@@ -117,7 +110,7 @@ pub fn run(args: &StudyArgs) -> Result<ExitCode, CliError> {
         } else {
             format!("-{}-{}", m.monitor.location(), m.monitor.quantity.name())
         };
-        write(&out.join(format!("parameters{suffix}.csv")), &csv(&m))?;
+        write(&out.join(format!("parameters{suffix}.csv")), &csv(&m)?)?;
         figures(
             &out,
             &m,
@@ -150,33 +143,52 @@ fn unit_suffix(unit: &str) -> String {
 
 /// One monitored quantity's series per parameter and grid value; the peak columns carry the
 /// quantity's unit, the errors are fractions of |M_NL(x₀)|, `value` is in the row's `unit`.
-fn csv(r: &MonitorResults) -> String {
+/// Numbers are written in full (shortest round-trip form).
+fn csv(r: &MonitorResults) -> Result<String, CliError> {
     let u = unit_suffix(&r.monitor.unit);
-    let mut out = format!(
-        "parameter,unit,value,linear_max_{u},nonlinear_max_{u},delta_max_{u},predicted_delta_max_{u},error_max,linear_min_{u},nonlinear_min_{u},delta_min_{u},predicted_delta_min_{u},error_min\n"
-    );
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let mut header = vec!["parameter".to_owned(), "unit".into(), "value".into()];
+    for side in ["max", "min"] {
+        for q in ["linear", "nonlinear", "delta", "predicted_delta"] {
+            header.push(format!("{q}_{side}_{u}"));
+        }
+        header.push(format!("error_{side}"));
+    }
+    w.write_record(&header)?;
     for p in &r.parameters {
         let (a, b) = (&p.positive, &p.negative);
         for (k, v) in p.values.iter().enumerate() {
-            let _ = writeln!(
-                out,
-                "{},{},{v},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e}",
+            w.serialize((
                 name(p),
-                p.unit,
-                a.linear[k],
-                a.nonlinear[k],
-                a.increment[k],
-                a.check.prediction[k],
-                a.check.error[k],
-                b.linear[k],
-                b.nonlinear[k],
-                b.increment[k],
-                b.check.prediction[k],
-                b.check.error[k]
-            );
+                &p.unit,
+                v,
+                (a.linear[k], a.nonlinear[k], a.increment[k]),
+                (a.check.prediction[k], a.check.error[k]),
+                (b.linear[k], b.nonlinear[k], b.increment[k]),
+                (b.check.prediction[k], b.check.error[k]),
+            ))?;
         }
     }
-    out
+    let bytes = w.into_inner().map_err(|e| CliError::Csv(e.into_error().into()))?;
+    Ok(String::from_utf8_lossy(&bytes).into_owned())
+}
+
+/// Progress of the design points on stderr: a live line with the elapsed time and ETA on a
+/// terminal, nothing when stderr is a file or a pipe.
+fn progress_bar() -> impl FnMut(usize, usize) {
+    let bar = ProgressBar::with_draw_target(None, ProgressDrawTarget::stderr());
+    if let Ok(style) =
+        ProgressStyle::with_template("  design points {pos}/{len}  elapsed {elapsed}  ETA {eta}")
+    {
+        bar.set_style(style);
+    }
+    move |done, total| {
+        bar.set_length(total as u64);
+        bar.set_position(done as u64);
+        if done == total {
+            bar.finish();
+        }
+    }
 }
 
 fn points(x: &[f64], y: &[f64]) -> Vec<(f64, f64)> {
@@ -302,44 +314,40 @@ impl IncrementChart<'_> {
 
 fn table(r: &MonitorResults) -> String {
     let m = &r.monitor;
-    let mut out = String::new();
-    let _ = writeln!(
-        out,
-        "\n{} {} [{}]; ζ in {}/(parameter unit)",
+    let mut t = text_table(
+        &[
+            "parameter",
+            "scheme",
+            "ζ (+ peak)",
+            "ζ (− peak)",
+            "max error",
+            "peak change",
+            "adequate range",
+            "verdict",
+        ],
+        &[2, 3, 4, 5],
+    );
+    for e in &r.ranking {
+        let p = &r.parameters[e.index];
+        t.add_row(vec![
+            name(p),
+            format!("{:?}", p.scheme).to_lowercase(),
+            format!("{:.5e}", p.positive.zeta.value),
+            format!("{:.5e}", p.negative.zeta.value),
+            format!("{:.3} %", 100.0 * p.max_error),
+            format!("{:.3} %", 100.0 * p.peak_change),
+            format!("{:.4} – {:.4}", p.adequate_range[0], p.adequate_range[1]),
+            serde_json::to_value(p.verdict)
+                .ok()
+                .and_then(|v| v.as_str().map(str::to_owned))
+                .unwrap_or_default(),
+        ]);
+    }
+    format!(
+        "\n{} {} [{}]; ζ in {}/(parameter unit)\n{t}\n",
         m.location(),
         m.quantity.words(),
         m.unit,
         m.unit
-    );
-    let _ = writeln!(
-        out,
-        "{:>18} {:>8} {:>13} {:>13} {:>11} {:>11} {:>24}  verdict",
-        "parameter",
-        "scheme",
-        "ζ (+ peak)",
-        "ζ (− peak)",
-        "max error",
-        "peak change",
-        "adequate range"
-    );
-    for e in &r.ranking {
-        let p = &r.parameters[e.index];
-        let _ = writeln!(
-            out,
-            "{:>18} {:>8} {:>13.5e} {:>13.5e} {:>10.3}% {:>10.3}% {:>11.4} – {:<11.4}  {}",
-            name(p),
-            format!("{:?}", p.scheme).to_lowercase(),
-            p.positive.zeta.value,
-            p.negative.zeta.value,
-            100.0 * p.max_error,
-            100.0 * p.peak_change,
-            p.adequate_range[0],
-            p.adequate_range[1],
-            serde_json::to_value(p.verdict)
-                .ok()
-                .and_then(|v| v.as_str().map(str::to_owned))
-                .unwrap_or_default()
-        );
-    }
-    out
+    )
 }
