@@ -265,7 +265,9 @@ fn bad_input(database_url: &str) {
     assert_eq!((s, error_of(&v).0), (409, "no_results"));
     // Date and status filters of the listing.
     // Timestamps are RFC 3339 in UTC; a filter takes the same text or Unix milliseconds.
-    let created = queued["created_at"].as_str().expect("created_at is RFC 3339 text");
+    let created = queued["created_at"]
+        .as_str()
+        .expect("created_at is RFC 3339 text");
     assert!(created.ends_with('Z') && created.contains('T'), "{created}");
     assert_eq!(api.ok(&format!("/v1/studies?since={created}"))["total"], 1);
     assert_eq!(api.ok("/v1/studies?since=0")["total"], 1);

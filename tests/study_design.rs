@@ -29,12 +29,37 @@ fn number(v: &Value, key: &str) -> f64 {
         .unwrap_or_else(|| panic!("{key} is a number in {v}"))
 }
 
-/// x values of the axis ticks of a line chart (the labels below the plot area).
+/// x values of the axis ticks of a line chart: the numeric labels centred under the plot area
+/// (y-axis labels are right-aligned, legend entries left-aligned).
 fn x_ticks(svg: &str) -> Vec<f64> {
-    svg.lines()
-        .filter(|l| l.starts_with("<text x=") && l.contains("y=\"440\""))
-        .filter_map(|l| l.split('>').nth(1)?.split('<').next()?.parse().ok())
+    svg.split("<text")
+        .skip(1)
+        .filter(|t| t.contains("text-anchor=\"middle\"") && t.contains("dy=\"0.76em\""))
+        .filter_map(|t| t.split('>').nth(1)?.split('<').next()?.trim().parse().ok())
         .collect()
+}
+
+/// Ticks on round numbers: equally spaced by 1, 2 or 5 × 10ᵏ and each a multiple of the step.
+fn assert_round(ticks: &[f64], what: &str) {
+    assert!(ticks.len() >= 3, "{what}: {ticks:?}");
+    let step = ticks[1] - ticks[0];
+    let mantissa = step / 10f64.powf(step.log10().floor());
+    assert!(
+        [1.0, 2.0, 5.0, 10.0]
+            .iter()
+            .any(|m| (mantissa - m).abs() < 1e-6),
+        "{what}: step {step} of {ticks:?}"
+    );
+    for (i, t) in ticks.iter().enumerate() {
+        assert!(
+            (t / step - (t / step).round()).abs() < 1e-6,
+            "{what}: {ticks:?}"
+        );
+        assert!(
+            (t - ticks[0] - i as f64 * step).abs() < 1e-6 * step,
+            "{what}: {ticks:?}"
+        );
+    }
 }
 
 fn cli_study(out: &Path) -> Value {
@@ -110,10 +135,12 @@ fn a_non_paper_study_runs_through_the_cli_and_the_api() {
             2 * values.len(),
             "{name}: one marker per value and linear series"
         );
+        // The axis spans the values (4 % padding each side), ticks on round numbers in it.
         let ticks = x_ticks(&peaks);
-        assert_eq!(ticks.len(), 6, "{peaks}");
+        assert_round(&ticks, name);
+        let pad = 0.05 * (values[2] - values[0]);
         assert!(
-            ticks[0] <= values[0] && ticks[5] >= values[2],
+            ticks[0] >= values[0] - pad && ticks[ticks.len() - 1] <= values[2] + pad,
             "{name}: {ticks:?}"
         );
         for side in ["positive", "negative"] {
@@ -132,7 +159,7 @@ fn a_non_paper_study_runs_through_the_cli_and_the_api() {
     );
     let csv = std::fs::read_to_string(out.join("parameters.csv")).expect("parameters.csv");
     assert!(
-        csv.contains("wing_sweep,deg,-2,") && csv.contains("htp_stiffness,EI/EI0,1.2,"),
+        csv.contains("wing_sweep,deg,-2.0,") && csv.contains("htp_stiffness,EI/EI0,1.2,"),
         "{csv}"
     );
 

@@ -42,9 +42,16 @@ mod tests {
     fn milliseconds_round_trip_through_rfc3339() {
         for ms in [0_i64, 1, 999, 1_766_374_512_345, -1_000] {
             let text = rfc3339(ms).expect("in range");
-            assert_eq!(instant_filter(Some(&text), "since").ok(), Some(Some(ms)), "{text}");
+            assert_eq!(
+                instant_filter(Some(&text), "since").ok(),
+                Some(Some(ms)),
+                "{text}"
+            );
         }
-        assert_eq!(rfc3339(1_766_374_512_345).as_deref(), Some("2025-12-22T03:35:12.345Z"));
+        assert_eq!(
+            rfc3339(1_766_374_512_345).as_deref(),
+            Some("2025-12-22T03:35:12.345Z")
+        );
         assert_eq!(rfc3339(0).as_deref(), Some("1970-01-01T00:00:00Z"));
     }
 

@@ -108,7 +108,8 @@ fn render_table(s: &ModelSummary) -> String {
         "counts           {} components, {} nodes, {} elements, {} masses, {} links, {} DOFs",
         c.components, c.nodes, c.elements, c.lumped_masses, c.rigid_links, c.dofs
     );
-    let mut modes = super::table::table(&["mode", "ω [rad/s]", "f [Hz]", "description"], &[0, 1, 2]);
+    let mut modes =
+        super::table::table(&["mode", "ω [rad/s]", "f [Hz]", "description"], &[0, 1, 2]);
     for m in &s.modes {
         let corr = m
             .description

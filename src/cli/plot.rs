@@ -56,7 +56,10 @@ fn svg(draw: impl FnOnce(&DrawingArea<SVGBackend, Shift>) -> Result<(), String>)
             .and_then(|()| root.present().map_err(|e| e.to_string()))
     };
     if let Err(e) = result {
-        out.push_str(&format!("<!-- drawing failed: {} -->\n", e.replace("--", "- -")));
+        out.push_str(&format!(
+            "<!-- drawing failed: {} -->\n",
+            e.replace("--", "- -")
+        ));
     }
     out
 }
@@ -114,7 +117,9 @@ impl LineChart {
                 )))
                 .map_err(err)?
                 .label("allowable band")
-                .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 22, y + 5)], COLOURS[2].mix(0.15).filled()));
+                .legend(|(x, y)| {
+                    Rectangle::new([(x, y - 5), (x + 22, y + 5)], COLOURS[2].mix(0.15).filled())
+                });
         }
         for (i, s) in self.series.iter().enumerate() {
             let colour = COLOURS[i % COLOURS.len()];
@@ -135,13 +140,22 @@ impl LineChart {
                         .map_err(err)?
                         .label(&s.name)
                         .legend(move |(x, y)| {
-                            DashedPathElement::new([(x, y), (x + 22, y)], 7, 4, colour.stroke_width(3))
+                            DashedPathElement::new(
+                                [(x, y), (x + 22, y)],
+                                7,
+                                4,
+                                colour.stroke_width(3),
+                            )
                         });
                 }
             }
             if s.style == Style::Markers {
                 chart
-                    .draw_series(s.points.iter().map(|&p| Circle::new(p, 3.5, colour.filled())))
+                    .draw_series(
+                        s.points
+                            .iter()
+                            .map(|&p| Circle::new(p, 3.5, colour.filled())),
+                    )
                     .map_err(err)?;
             }
         }
@@ -197,7 +211,9 @@ impl BarChart {
             .x_label_formatter(&|v| tick_label(*v))
             .y_labels(n)
             .y_label_formatter(&|v| match v {
-                SegmentValue::CenterOf(i) => names.get(*i).map_or_else(String::new, |s| (*s).to_owned()),
+                SegmentValue::CenterOf(i) => {
+                    names.get(*i).map_or_else(String::new, |s| (*s).to_owned())
+                }
                 _ => String::new(),
             })
             .disable_y_mesh()
@@ -210,7 +226,10 @@ impl BarChart {
             .draw_series(self.bars.iter().enumerate().map(|(i, (_, v))| {
                 let v = if v.is_finite() { v.max(0.0) } else { 0.0 };
                 let mut bar = Rectangle::new(
-                    [(0.0, SegmentValue::Exact(i)), (v, SegmentValue::Exact(i + 1))],
+                    [
+                        (0.0, SegmentValue::Exact(i)),
+                        (v, SegmentValue::Exact(i + 1)),
+                    ],
                     COLOURS[0].filled(),
                 );
                 bar.set_margin(4, 4, 0, 0);
@@ -237,7 +256,9 @@ impl BarChart {
                 ))
                 .map_err(err)?
                 .label(name)
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], red.stroke_width(2)));
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 22, y)], red.stroke_width(2))
+                });
             chart
                 .configure_series_labels()
                 .position(SeriesLabelPosition::LowerRight)
@@ -259,7 +280,7 @@ fn tick_label(v: f64) -> String {
     }
     let rounded = format!("{v:.10e}").parse::<f64>().unwrap_or(v);
     let magnitude = rounded.abs();
-    if (1e-3..1e6).contains(&magnitude) {
+    if (1e-3..1e7).contains(&magnitude) {
         let text = format!("{rounded:.6}");
         text.trim_end_matches('0').trim_end_matches('.').to_owned()
     } else {
@@ -305,7 +326,9 @@ mod tests {
             y_label: "M [N·m]".into(),
             series: vec![Series {
                 name: "linear".into(),
-                points: (0..=40).map(|i| (0.0137 * i as f64, 1.234e6 * (0.3 * i as f64).sin())).collect(),
+                points: (0..=40)
+                    .map(|i| (0.0137 * i as f64, 1.234e6 * (0.3 * i as f64).sin()))
+                    .collect(),
                 style: Style::Solid,
             }],
             band: Vec::new(),
@@ -313,9 +336,16 @@ mod tests {
         let svg = chart.svg();
         assert!(svg.contains("time [s]") && svg.contains("M [N·m]"), "{svg}");
         let labels = tick_texts(&svg);
-        let numbers: Vec<f64> = labels.iter().filter_map(|t| t.parse::<f64>().ok()).collect();
+        let numbers: Vec<f64> = labels
+            .iter()
+            .filter_map(|t| t.parse::<f64>().ok())
+            .collect();
         // The x axis (time) comes first in the mesh's labels: consecutive values of one axis.
-        let x: Vec<f64> = numbers.iter().copied().filter(|v| *v >= 0.0 && *v <= 0.6).collect();
+        let x: Vec<f64> = numbers
+            .iter()
+            .copied()
+            .filter(|v| *v >= 0.0 && *v <= 0.6)
+            .collect();
         assert!(x.len() >= 4, "{labels:?}");
         let step = x[1] - x[0];
         let mantissa = step / 10f64.powf(step.log10().floor());
@@ -325,7 +355,10 @@ mod tests {
         );
         for v in &x {
             let k = v / step;
-            assert!((k - k.round()).abs() < 1e-9, "tick {v} is not a multiple of {step}");
+            assert!(
+                (k - k.round()).abs() < 1e-9,
+                "tick {v} is not a multiple of {step}"
+            );
         }
     }
 
@@ -335,7 +368,7 @@ mod tests {
         assert_eq!(tick_label(-2.0), "-2");
         assert_eq!(tick_label(0.0), "0");
         assert_eq!(tick_label(250_000.0), "250000");
-        assert_eq!(tick_label(2.5e6), "2.5×10^6");
+        assert_eq!(tick_label(2.5e7), "2.5×10^7");
         assert_eq!(tick_label(2.0e7), "2×10^7");
     }
 }

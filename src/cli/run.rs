@@ -154,7 +154,9 @@ fn csv(histories: &[GustResponse]) -> Result<String, CliError> {
             .collect();
         w.serialize(row)?;
     }
-    let bytes = w.into_inner().map_err(|e| CliError::Csv(e.into_error().into()))?;
+    let bytes = w
+        .into_inner()
+        .map_err(|e| CliError::Csv(e.into_error().into()))?;
     Ok(String::from_utf8_lossy(&bytes).into_owned())
 }
 
@@ -173,7 +175,7 @@ fn svg(histories: &[GustResponse], station: &str, model: &StickModel) -> String 
                         .times
                         .iter()
                         .copied()
-                        .zip(s.bending_moment.iter().copied())
+                        .zip(s.bending_moment.iter().map(|m| 1e-3 * m))
                         .collect(),
                     style: if i == 0 { Style::Solid } else { Style::Dashed },
                 })
@@ -182,7 +184,7 @@ fn svg(histories: &[GustResponse], station: &str, model: &StickModel) -> String 
     LineChart {
         title: format!("{} — {station}: out-of-plane bending moment", model.name),
         x_label: "time [s]".into(),
-        y_label: "[N·m]".into(),
+        y_label: "bending moment [kN·m]".into(),
         series,
         band: Vec::new(),
     }

@@ -169,7 +169,9 @@ fn csv(r: &MonitorResults) -> Result<String, CliError> {
             ))?;
         }
     }
-    let bytes = w.into_inner().map_err(|e| CliError::Csv(e.into_error().into()))?;
+    let bytes = w
+        .into_inner()
+        .map_err(|e| CliError::Csv(e.into_error().into()))?;
     Ok(String::from_utf8_lossy(&bytes).into_owned())
 }
 
