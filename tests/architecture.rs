@@ -1,6 +1,8 @@
 //! The layering of ARCHITECTURE.md, checked on the source (issue 20): each layer imports only
 //! the layers below it, and no two files of `src/` import each other, directly or round a
-//! circle. Test code (`#[cfg(test)]` modules, `*_tests.rs`) is exempt.
+//! circle, and no function of `src/` is over [`MAX_FUNCTION_LINES`] lines unless a one-line
+//! reason stands in [`LONG_FUNCTIONS`]. Test code (`#[cfg(test)]` modules, `*_tests.rs`) is
+//! exempt.
 //!
 //! The file graph: a file depends on every file a `use` or an inline path names, `super::`,
 //! `self::` and `crate::` paths resolved to the longest existing module file and, for an item a
@@ -404,4 +406,201 @@ fn the_circle_check_sees_a_circle() {
     edges.insert(m("c"), [m("a")].into());
     edges.insert(m("d"), [m("a")].into());
     assert_eq!(circles(&edges), vec![vec![m("a"), m("b"), m("c")]]);
+}
+
+/// The longest function body, counted from the line of `fn` to that of its closing brace.
+const MAX_FUNCTION_LINES: usize = 100;
+
+const SPLIT_ELSEWHERE: &str = "split in progress (another branch)";
+
+/// Functions allowed over [`MAX_FUNCTION_LINES`]: (`file under src/::name`, reason).
+const LONG_FUNCTIONS: &[(&str, &str)] = &[
+    ("model/validate.rs::run", SPLIT_ELSEWHERE),
+    ("model/validate.rs::component", SPLIT_ELSEWHERE),
+    (
+        "model/unit_loads/extract.rs::extract_stick",
+        SPLIT_ELSEWHERE,
+    ),
+    (
+        "model/unit_loads/flexibility.rs::stiffness_from_flexibility",
+        SPLIT_ELSEWHERE,
+    ),
+    (
+        "model/nastran/stick.rs::import_stick_model",
+        SPLIT_ELSEWHERE,
+    ),
+    ("model/nastran/monitoring.rs::stations", SPLIT_ELSEWHERE),
+    ("model/nastran/export_aero.rs::write", SPLIT_ELSEWHERE),
+    ("model/nastran/pbarl.rs::section_constants", SPLIT_ELSEWHERE),
+    (
+        "model/nastran/export.rs::export_stick_model",
+        SPLIT_ELSEWHERE,
+    ),
+    ("model/nastran/aero_cards.rs::read_aero", SPLIT_ELSEWHERE),
+    ("model/nastran/beam_cards.rs::from_pbeam", SPLIT_ELSEWHERE),
+    ("study/apply.rs::apply_one", SPLIT_ELSEWHERE),
+    ("study/plan.rs::plan", SPLIT_ELSEWHERE),
+    ("study/wing_box.rs::apply_wing_stiffness", SPLIT_ELSEWHERE),
+    ("study/results.rs::evaluate_quantity", SPLIT_ELSEWHERE),
+    ("study/range.rs::checked_grid", SPLIT_ELSEWHERE),
+    (
+        "reference/vfa.rs::vfa",
+        "the VFA generator, outside the physics folders split on this branch; not split yet",
+    ),
+];
+
+/// The code with comments, string and character literals blanked (newlines kept), so that
+/// braces count and lines keep their numbers.
+fn blank_literals(text: &str) -> String {
+    let c: Vec<char> = text.chars().collect();
+    let mut out = String::with_capacity(text.len());
+    let keep_lines = |out: &mut String, s: &[char]| {
+        out.extend(s.iter().map(|&ch| if ch == '\n' { '\n' } else { ' ' }));
+    };
+    let mut i = 0;
+    while i < c.len() {
+        let word_before = i > 0 && (c[i - 1].is_alphanumeric() || c[i - 1] == '_');
+        let end = if c[i] == '/' && c.get(i + 1) == Some(&'/') {
+            (i..c.len()).find(|&j| c[j] == '\n').unwrap_or(c.len())
+        } else if c[i] == '/' && c.get(i + 1) == Some(&'*') {
+            (i + 2..c.len())
+                .find(|&j| c[j] == '*' && c.get(j + 1) == Some(&'/'))
+                .map_or(c.len(), |j| j + 2)
+        } else if c[i] == 'r' && !word_before && matches!(c.get(i + 1), Some('"' | '#')) {
+            let hashes = c[i + 1..].iter().take_while(|&&ch| ch == '#').count();
+            if c.get(i + 1 + hashes) != Some(&'"') {
+                out.push(c[i]);
+                i += 1;
+                continue;
+            }
+            let close = |j: usize| c[j] == '"' && c[j + 1..].iter().take(hashes).all(|&h| h == '#');
+            (i + 2 + hashes..c.len())
+                .find(|&j| j + hashes < c.len() && close(j))
+                .map_or(c.len(), |j| j + 1 + hashes)
+        } else if c[i] == '"' {
+            let mut j = i + 1;
+            while j < c.len() && c[j] != '"' {
+                j += if c[j] == '\\' { 2 } else { 1 };
+            }
+            j + 1
+        } else if c[i] == '\'' && c.get(i + 1) == Some(&'\\') {
+            (i + 2..c.len())
+                .find(|&j| c[j] == '\'')
+                .map_or(c.len(), |j| j + 1)
+        } else if c[i] == '\'' && c.get(i + 2) == Some(&'\'') {
+            i + 3
+        } else {
+            out.push(c[i]);
+            i += 1;
+            continue;
+        };
+        let end = end.min(c.len());
+        keep_lines(&mut out, &c[i..end]);
+        i = end;
+    }
+    out
+}
+
+/// (name, first line, lines) of every function with a body in `code`.
+fn function_lengths(code: &str) -> Vec<(String, usize, usize)> {
+    let b = code.as_bytes();
+    let line_of = |at: usize| code[..at].matches('\n').count() + 1;
+    let mut out = Vec::new();
+    let mut from = 0;
+    while let Some(k) = code[from..].find("fn ") {
+        let at = from + k;
+        from = at + 3;
+        if at > 0 && (b[at - 1].is_ascii_alphanumeric() || b[at - 1] == b'_') {
+            continue;
+        }
+        let rest = code[from..].trim_start();
+        let name: String = rest
+            .chars()
+            .take_while(|ch| ch.is_alphanumeric() || *ch == '_')
+            .collect();
+        if name.is_empty() {
+            continue;
+        }
+        let Some(open) = code[from..].find(['{', ';']).map(|o| from + o) else {
+            break;
+        };
+        if b[open] == b';' {
+            continue;
+        }
+        let mut depth = 0usize;
+        let mut close = open;
+        for (j, &ch) in b.iter().enumerate().skip(open) {
+            match ch {
+                b'{' => depth += 1,
+                b'}' => depth -= 1,
+                _ => {}
+            }
+            if depth == 0 {
+                close = j;
+                break;
+            }
+        }
+        out.push((name, line_of(at), line_of(close) - line_of(at) + 1));
+    }
+    out
+}
+
+#[test]
+fn no_function_is_over_a_hundred_lines_without_a_reason() {
+    let mut files = Vec::new();
+    rust_files(Path::new(SRC), &mut files);
+    let mut long = Vec::new();
+    let mut seen = BTreeSet::new();
+    for file in &files {
+        let rel = file.strip_prefix(SRC).expect("under src").to_string_lossy();
+        let rel = rel.replace('\\', "/");
+        if rel.ends_with("_tests.rs") {
+            continue;
+        }
+        let text = std::fs::read_to_string(file).expect("source readable");
+        let code = blank_literals(&text);
+        let code = match code.find("#[cfg(test)]") {
+            Some(i) => &code[..i],
+            None => &code[..],
+        };
+        for (name, line, lines) in function_lengths(code) {
+            if lines <= MAX_FUNCTION_LINES {
+                continue;
+            }
+            let key = format!("{rel}::{name}");
+            if LONG_FUNCTIONS.iter().any(|(k, _)| *k == key) {
+                seen.insert(key);
+            } else {
+                long.push(format!("src/{rel}:{line} {name}: {lines} lines"));
+            }
+        }
+    }
+    assert!(
+        long.is_empty(),
+        "functions over {MAX_FUNCTION_LINES} lines (split them along their physics, or give a \
+         one-line reason in LONG_FUNCTIONS):\n{}",
+        long.join("\n")
+    );
+    let stale: Vec<String> = LONG_FUNCTIONS
+        .iter()
+        .filter(|(k, _)| !seen.contains(*k))
+        .map(|(k, _)| format!("src/{k}"))
+        .collect();
+    assert!(
+        stale.is_empty(),
+        "LONG_FUNCTIONS names functions no longer over {MAX_FUNCTION_LINES} lines (remove them):\n{}",
+        stale.join("\n")
+    );
+}
+
+#[test]
+fn the_length_check_counts_a_function_to_its_closing_brace() {
+    let code = blank_literals(
+        "fn a() {\n    let s = \"}\";\n    let c = '{';\n    // }\n    if x { y }\n}\nfn b();\n\
+         fn c<T>(t: T) -> T where T: Copy {\n    t\n}\n",
+    );
+    assert_eq!(
+        function_lengths(&code),
+        vec![("a".to_string(), 1, 6), ("c".to_string(), 8, 3)]
+    );
 }

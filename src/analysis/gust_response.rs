@@ -158,8 +158,7 @@ pub fn station_loads(
     match kinematics {
         Kinematics::Nonlinear => {
             let c = &state.configuration;
-            let res =
-                s.elements[element].response_with(&c.nodes[nodes[0]], &c.nodes[nodes[1]], false);
+            let res = s.elements[element].internal_force(&c.nodes[nodes[0]], &c.nodes[nodes[1]]);
             let f = res.frame.transpose()
                 * Vector3::new(
                     res.force[6 * end],
@@ -195,6 +194,60 @@ pub fn station_loads(
     }
 }
 
+impl StationHistory {
+    /// The history of station `name` before its first sample.
+    fn empty(name: &str) -> Self {
+        StationHistory {
+            name: name.to_string(),
+            bending_moment: vec![],
+            in_plane_moment: vec![],
+            torsion: vec![],
+            shear: vec![],
+        }
+    }
+}
+
+impl GustRunOptions {
+    /// The step and the duration, positive and finite.
+    fn check(&self) -> Result<(), GustRunError> {
+        if !(self.step > 0.0
+            && self.step.is_finite()
+            && self.duration > 0.0
+            && self.duration.is_finite())
+        {
+            return Err(GustRunError::Options(
+                "step and duration must be positive and finite",
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The failure of the step from `time`: the aerodynamics' own, or the integration's with the
+/// incidence reached (and a note when it is beyond the attached flow).
+fn step_failure(forcing: &AeroForcing, time: f64, source: NonlinearError) -> GustRunError {
+    match &forcing.failure {
+        Some(e) => GustRunError::Aero {
+            time,
+            message: e.to_string(),
+        },
+        None => {
+            let incidence_deg = forcing.accepted_incidence.to_degrees();
+            GustRunError::Integration {
+                time,
+                source,
+                incidence_deg,
+                validity: if incidence_deg > MAX_TRIM_INCIDENCE_DEG {
+                    ", beyond the attached flow the strips' linear lift curve holds for \
+                     (no stall model): the response has left the model's range"
+                } else {
+                    ""
+                },
+            }
+        }
+    }
+}
+
 /// Runs the gust from the trimmed state (its kinematics) and recovers the station loads.
 pub fn gust_response(
     model: &ValidatedModel,
@@ -203,15 +256,7 @@ pub fn gust_response(
     gust: GustEncounter,
     options: &GustRunOptions,
 ) -> Result<GustResponse, GustRunError> {
-    if !(options.step > 0.0
-        && options.step.is_finite()
-        && options.duration > 0.0
-        && options.duration.is_finite())
-    {
-        return Err(GustRunError::Options(
-            "step and duration must be positive and finite",
-        ));
-    }
+    options.check()?;
     let stations = &model.topology().stations;
     if stations.is_empty() {
         return Err(GustRunError::NoStations);
@@ -234,13 +279,7 @@ pub fn gust_response(
     let mut times = vec![0.0];
     let mut histories: Vec<StationHistory> = stations
         .iter()
-        .map(|s| StationHistory {
-            name: s.name.clone(),
-            bending_moment: vec![],
-            in_plane_moment: vec![],
-            torsion: vec![],
-            shear: vec![],
-        })
+        .map(|s| StationHistory::empty(&s.name))
         .collect();
     let record = |h: &mut Vec<StationHistory>, st: &DynamicState| {
         for (hist, station) in h.iter_mut().zip(stations) {
@@ -261,26 +300,7 @@ pub fn gust_response(
     for _ in 0..steps {
         let (next, report) = solver
             .step(&state, &mut forcing)
-            .map_err(|source| match &forcing.failure {
-                Some(e) => GustRunError::Aero {
-                    time: state.time,
-                    message: e.to_string(),
-                },
-                None => {
-                    let incidence_deg = forcing.accepted_incidence.to_degrees();
-                    GustRunError::Integration {
-                        time: state.time,
-                        source,
-                        incidence_deg,
-                        validity: if incidence_deg > MAX_TRIM_INCIDENCE_DEG {
-                            ", beyond the attached flow the strips' linear lift curve holds for \
-                             (no stall model): the response has left the model's range"
-                        } else {
-                            ""
-                        },
-                    }
-                }
-            })?;
+            .map_err(|source| step_failure(&forcing, state.time, source))?;
         if let Some(e) = &forcing.failure {
             return Err(GustRunError::Aero {
                 time: next.time,

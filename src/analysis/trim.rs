@@ -19,9 +19,9 @@ use super::steady_aero::steady_loads;
 pub use super::trim_error::TrimError;
 use super::trim_report::finish;
 pub use super::trim_report::{ControlSurfaceReport, TrimReport, TrimState};
-use super::trim_step::{TrimEquations, TrimSupport, apply, bordered_step, equations};
+use super::trim_step::{TrimSupport, apply, bordered_step, equations};
 use super::trim_tangent::StripColouring;
-use crate::structure::{Configuration, Kinematics, NonlinearStructure, exp_map};
+use crate::structure::{Configuration, DynamicState, Kinematics, NonlinearStructure, exp_map};
 
 /// Settings of the trim solution.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -236,65 +236,25 @@ fn trim_about(
 ) -> Result<TrimState, TrimError> {
     let s: &NonlinearStructure = &system.structure;
     let lin = &s.linear;
-    if system.control_count() == 0 {
-        return Err(TrimError::NoTrimVariable);
-    }
-    let pitch = options.pitch_control;
-    if pitch >= system.control_count() {
-        return Err(TrimError::PitchControlOutOfRange {
-            index: pitch,
-            count: system.control_count(),
-        });
-    }
-    let mp = lin.mass_properties();
-    let weight = mp.mass * system.flight.gravity * load_factor;
-    // Force scale of the convergence test: the weight, or (for n·g = 0) 1e-3 of q·S.
-    let area: f64 = system.aero.strips().strips().iter().map(|s| s.area).sum();
-    let dynamic_pressure = 0.5 * system.flight.density * system.flight.airspeed.powi(2);
-    let force_scale = weight.max(1e-3 * dynamic_pressure * area);
+    let pitch = pitch_variable(system, options)?;
+    let scales = TrimScales::of(system, load_factor);
     let support = TrimSupport::of(system)?;
     let vertical = system.vertical();
-    let blocks = lin.dofs.owners.len();
-    let (mut state, mut controls) = match start {
-        Some(t) => (t.state.clone(), t.controls.clone()),
-        None => (
-            state_at_rest(
-                s,
-                Configuration::reference(lin),
-                vec![Vector3::zeros(); blocks],
-            ),
-            vec![0.0; system.control_count()],
-        ),
-    };
+    let (mut state, mut controls) = starting_point(system, start);
     // The jig, the linear equations' expansion point (built once per trim).
     let reference = Configuration::reference(lin);
     // Linear trims take the exact jig operator, nonlinear ones differences at the current shape.
     let colouring = (kinematics == Kinematics::Nonlinear).then(|| StripColouring::new(system));
     let mut worst = f64::INFINITY;
-    let mut last_wing_angle: Option<f64> = None;
-    let mut last_change = f64::INFINITY;
+    let mut wing_angle = WingAngleChanges::default();
     for it in 1..=options.max_iterations {
         let mut steady = steady_loads(system, &state, kinematics, &controls)
             .map_err(|e| TrimError::Aero(e.to_string()))?;
-        let (max_incidence, wing_angle) = (steady.max_incidence, steady.wing_angle);
-        // The tangent leaves out the downwash's dependence on the wing, so the iterations also
-        // run until the wing angle that sets it has settled.
-        let wing_angle_change = match (wing_angle, last_wing_angle) {
-            (None, _) => Some(0.0),
-            (Some(a), Some(b)) => Some((a - b).abs()),
-            (Some(_), None) => None,
-        };
-        last_wing_angle = wing_angle;
-        let previous_change = last_change;
-        last_change = wing_angle_change.unwrap_or(f64::INFINITY);
+        let max_incidence = steady.max_incidence;
+        let (wing_angle_change, previous_change) = wing_angle.update(steady.wing_angle);
         let mut case = system.gravity_at(load_factor);
         case.dead = std::mem::take(&mut steady.dead);
-        let TrimEquations {
-            residual: r,
-            tangent: t,
-            control_column: g,
-            floor,
-        } = equations(
+        let eq = equations(
             system,
             &state,
             &controls,
@@ -305,23 +265,10 @@ fn trim_about(
             colouring.as_ref(),
             &reference,
         )?;
-        // The roll reaction is reported, not enforced (it vanishes for a symmetric aircraft).
-        worst = r
-            .iter()
-            .enumerate()
-            .filter(|(i, _)| *i != support.roll)
-            .map(|(_, x)| x.abs())
-            .fold(0.0, f64::max);
-        let equilibrium = worst <= (options.tolerance * force_scale).max(floor);
+        worst = largest_residual(&eq.residual, &support);
+        let equilibrium = worst <= (options.tolerance * scales.force).max(eq.floor);
         let downwash_settled = wing_angle_change.is_some_and(|change| {
-            let tail_lift = system
-                .aero
-                .downwash()
-                .map_or(0.0, |d| d.tail_lift_per_wing_angle(dynamic_pressure));
-            // The lagged downwash contracts by ~1e-3 per iteration; a change that does not
-            // halve is the floor-limited state's wander.
-            let stagnant = change >= 0.5 * previous_change;
-            change <= WING_ANGLE_TOLERANCE || (stagnant && change * tail_lift <= worst)
+            downwash_settled(system, &scales, change, previous_change, worst)
         });
         if equilibrium && downwash_settled {
             if max_incidence.to_degrees() > MAX_TRIM_INCIDENCE_DEG {
@@ -330,6 +277,7 @@ fn trim_about(
                     limit_deg: MAX_TRIM_INCIDENCE_DEG,
                 });
             }
+            let r = &eq.residual;
             let [x, y, z] = support.translations;
             let reactions = [r[x], r[y], r[z], r[support.roll]];
             return Ok(finish(
@@ -338,7 +286,7 @@ fn trim_about(
                 state,
                 controls,
                 steady,
-                weight,
+                scales.weight,
                 reactions,
                 worst,
                 it,
@@ -346,24 +294,133 @@ fn trim_about(
                 pitch,
             ));
         }
-        let (dq, d_control) = bordered_step(
-            s,
-            TrimEquations {
-                residual: r,
-                tangent: t,
-                control_column: g,
-                floor,
-            },
-            &support,
-            vertical,
-            kinematics,
-        )?;
+        let (dq, d_control) = bordered_step(s, eq, &support, vertical, kinematics)?;
         controls[pitch] += d_control;
         apply(s, &mut state, &dq, kinematics);
     }
     Err(TrimError::NotConverged {
         iterations: options.max_iterations,
         residual: worst,
-        wing_angle_change: last_change,
+        wing_angle_change: wing_angle.last_change,
     })
+}
+
+/// The pitch trim variable of `options`, checked against the model's control variables.
+fn pitch_variable(system: &AeroelasticModel, options: &TrimOptions) -> Result<usize, TrimError> {
+    if system.control_count() == 0 {
+        return Err(TrimError::NoTrimVariable);
+    }
+    let pitch = options.pitch_control;
+    if pitch >= system.control_count() {
+        return Err(TrimError::PitchControlOutOfRange {
+            index: pitch,
+            count: system.control_count(),
+        });
+    }
+    Ok(pitch)
+}
+
+/// The weight n·m·g, the dynamic pressure and the force scale of the convergence test: the
+/// weight, or (for n·g = 0) 1e-3 of q·S.
+struct TrimScales {
+    weight: f64,
+    dynamic_pressure: f64,
+    force: f64,
+}
+
+impl TrimScales {
+    fn of(system: &AeroelasticModel, load_factor: f64) -> Self {
+        let mp = system.structure.linear.mass_properties();
+        let weight = mp.mass * system.flight.gravity * load_factor;
+        let area: f64 = system.aero.strips().strips().iter().map(|s| s.area).sum();
+        let dynamic_pressure = 0.5 * system.flight.density * system.flight.airspeed.powi(2);
+        TrimScales {
+            weight,
+            dynamic_pressure,
+            force: weight.max(1e-3 * dynamic_pressure * area),
+        }
+    }
+}
+
+/// The state and controls Newton starts from: `start`, or the jig at rest with zero controls.
+fn starting_point(
+    system: &AeroelasticModel,
+    start: Option<&TrimState>,
+) -> (DynamicState, Vec<f64>) {
+    let s = &system.structure;
+    let lin = &s.linear;
+    let blocks = lin.dofs.owners.len();
+    match start {
+        Some(t) => (t.state.clone(), t.controls.clone()),
+        None => (
+            state_at_rest(
+                s,
+                Configuration::reference(lin),
+                vec![Vector3::zeros(); blocks],
+            ),
+            vec![0.0; system.control_count()],
+        ),
+    }
+}
+
+/// The largest residual but the roll reaction's, which is reported, not enforced (it vanishes
+/// for a symmetric aircraft).
+fn largest_residual(r: &[f64], support: &TrimSupport) -> f64 {
+    r.iter()
+        .enumerate()
+        .filter(|(i, _)| *i != support.roll)
+        .map(|(_, x)| x.abs())
+        .fold(0.0, f64::max)
+}
+
+/// The wing angle that sets the tail's downwash from one iteration to the next: the tangent
+/// leaves out the downwash's dependence on the wing, so the iterations also run until it has
+/// settled.
+struct WingAngleChanges {
+    last_wing_angle: Option<f64>,
+    last_change: f64,
+}
+
+impl Default for WingAngleChanges {
+    fn default() -> Self {
+        WingAngleChanges {
+            last_wing_angle: None,
+            last_change: f64::INFINITY,
+        }
+    }
+}
+
+impl WingAngleChanges {
+    /// This iteration's change (zero without a downwash, `None` on its first evaluation) and
+    /// the previous iteration's.
+    fn update(&mut self, wing_angle: Option<f64>) -> (Option<f64>, f64) {
+        let change = match (wing_angle, self.last_wing_angle) {
+            (None, _) => Some(0.0),
+            (Some(a), Some(b)) => Some((a - b).abs()),
+            (Some(_), None) => None,
+        };
+        self.last_wing_angle = wing_angle;
+        let previous_change = self.last_change;
+        self.last_change = change.unwrap_or(f64::INFINITY);
+        (change, previous_change)
+    }
+}
+
+/// Whether the downwash has settled: the wing angle's change is below the tolerance, or it
+/// stagnates with a tail-lift change below the largest residual.
+fn downwash_settled(
+    system: &AeroelasticModel,
+    scales: &TrimScales,
+    change: f64,
+    previous_change: f64,
+    worst: f64,
+) -> bool {
+    let tail_lift = system
+        .aero
+        .downwash()
+        .map_or(0.0, |d| d.tail_lift_per_wing_angle(scales.dynamic_pressure));
+    // The lagged downwash contracts by ~1e-3 per iteration; a change that does not halve is
+    // the floor-limited state's wander.
+    let stagnant = change >= 0.5 * previous_change;
+    change <= WING_ANGLE_TOLERANCE || (stagnant && change * tail_lift <= worst)
 }

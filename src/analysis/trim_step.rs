@@ -81,7 +81,7 @@ pub(super) fn equations(
     };
     let (residual, mut t, floor) = match kinematics {
         Kinematics::Nonlinear => {
-            let l = s.linearise(&state.configuration, case, 1.0, true);
+            let l = s.residual_and_tangent(&state.configuration, case, 1.0);
             (
                 l.residual,
                 l.tangent.ok_or(TrimError::Singular("no tangent"))?,
@@ -91,7 +91,7 @@ pub(super) fn equations(
         Kinematics::Linear => {
             let q = linear_q(s, state);
             let kq = lin.stiffness.as_ref() * faer::Mat::from_fn(q.len(), 1, |i, _| q[i]);
-            let ext = s.external_loads(reference, case, 1.0, false);
+            let ext = s.external_loads(reference, case, 1.0);
             let values = s.stiffness_values();
             let k_max = values.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
             let q_max = lin.positions.iter().fold(1.0_f64, |m, x| m.max(x.amax()));

@@ -82,7 +82,26 @@ impl CoRotationalBeam {
 
     /// Internal force and consistent tangent for the current node states.
     pub fn response(&self, n1: &NodeState, n2: &NodeState) -> ElementResponse {
-        self.response_with(n1, n2, true)
+        let g = self.deformation(n1, n2);
+        let tangent = self.tangent(&g);
+        ElementResponse {
+            force: g.force,
+            tangent,
+            local_force: g.fl,
+            frame: g.rr,
+        }
+    }
+
+    /// Internal force alone, the tangent zero (modified Newton iterations need the residual
+    /// alone).
+    pub fn internal_force(&self, n1: &NodeState, n2: &NodeState) -> ElementResponse {
+        let g = self.deformation(n1, n2);
+        ElementResponse {
+            force: g.force,
+            tangent: Matrix12::zeros(),
+            local_force: g.fl,
+            frame: g.rr,
+        }
     }
 
     /// Largest entry of the local stiffness: the scale of the element's round-off floor.
@@ -90,14 +109,9 @@ impl CoRotationalBeam {
         self.k_local.amax()
     }
 
-    /// Internal force, and the tangent only when `with_tangent` (zero otherwise: modified
-    /// Newton iterations need the residual alone).
-    pub fn response_with(
-        &self,
-        n1: &NodeState,
-        n2: &NodeState,
-        with_tangent: bool,
-    ) -> ElementResponse {
+    /// The co-rotated frame, the local deformations and forces, and the global internal force
+    /// f = Bᵀ·B_aᵀ·f_l (eqs. 27–38).
+    fn deformation(&self, n1: &NodeState, n2: &NodeState) -> Deformation {
         let d = n2.x - n1.x;
         let ln = d.norm();
         let r1 = d / ln;
@@ -113,8 +127,6 @@ impl CoRotationalBeam {
         let pl =
             Vector7::from_column_slice(&[ln - self.l0, th1.x, th1.y, th1.z, th2.x, th2.y, th2.z]);
         let fl = self.k_local * pl;
-        let m1 = Vector3::new(fl[1], fl[2], fl[3]);
-        let m2 = Vector3::new(fl[4], fl[5], fl[6]);
         let ti1 = tangent_inverse(&th1);
         let ti2 = tangent_inverse(&th2);
         let mut ba = Matrix7::identity();
@@ -163,16 +175,52 @@ impl CoRotationalBeam {
         }
         b.fixed_view_mut::<6, 12>(1, 0).copy_from(&pe);
         let force = b.transpose() * fa;
-        if !with_tangent {
-            return ElementResponse {
-                force,
-                tangent: Matrix12::zeros(),
-                local_force: fl,
-                frame: rr,
-            };
+        Deformation {
+            ln,
+            r1,
+            rr,
+            th1,
+            th2,
+            fl,
+            ba,
+            fa,
+            ql,
+            q1l,
+            q2l,
+            eta,
+            e: [e11, e12, e21, e22],
+            gt,
+            p,
+            frame_blocks: e,
+            b,
+            force,
         }
+    }
 
-        // Tangent K = Bᵀ·K_a·B + K_m (eqs. 39–45).
+    /// Tangent K = Bᵀ·K_a·B + K_m (eqs. 39–45).
+    fn tangent(&self, g: &Deformation) -> Matrix12 {
+        let Deformation {
+            ln,
+            r1,
+            rr,
+            th1,
+            th2,
+            fl,
+            ba,
+            fa,
+            ql,
+            q1l,
+            q2l,
+            eta,
+            e: [e11, e12, e21, e22],
+            gt,
+            p,
+            frame_blocks: e,
+            b,
+            ..
+        } = *g;
+        let m1 = Vector3::new(fl[1], fl[2], fl[3]);
+        let m2 = Vector3::new(fl[4], fl[5], fl[6]);
         let mut ka = ba.transpose() * self.k_local * ba;
         let kh1 = tangent_inverse_transpose_derivative(&th1, &m1);
         let kh2 = tangent_inverse_transpose_derivative(&th2, &m2);
@@ -228,13 +276,33 @@ impl CoRotationalBeam {
             h.set_row(row, &(v * -s.x));
         }
         tangent += e * h;
-        ElementResponse {
-            force,
-            tangent,
-            local_force: fl,
-            frame: rr,
-        }
+        tangent
     }
+}
+
+/// The element's deformed state (Battini & Pacoste 2002, §3): length l, first axis r₁ and
+/// co-rotated frame R_r, local end rotations θ̄, local forces f_l and f_a = B_aᵀ·f_l, the
+/// frame-spin matrix Gᵀ with η = q₁/q₂ and η₁₁…η₂₂, P = I − G, E = diag(R_r) and B.
+struct Deformation {
+    ln: f64,
+    r1: Vector3<f64>,
+    rr: Matrix3<f64>,
+    th1: Vector3<f64>,
+    th2: Vector3<f64>,
+    fl: Vector7,
+    ba: Matrix7,
+    fa: Vector7,
+    ql: Vector3<f64>,
+    q1l: Vector3<f64>,
+    q2l: Vector3<f64>,
+    eta: f64,
+    /// η₁₁, η₁₂, η₂₁, η₂₂.
+    e: [f64; 4],
+    gt: SMatrix<f64, 3, 12>,
+    p: SMatrix<f64, 6, 12>,
+    frame_blocks: Matrix12,
+    b: SMatrix<f64, 7, 12>,
+    force: Vector12,
 }
 
 trait AddAssign3 {

@@ -13,7 +13,7 @@ use super::configuration::Configuration;
 use std::sync::Arc;
 
 use super::damping::{ModalDamping, RestrictedDamping};
-use super::damping_carry::CarriedDamping;
+use super::damping_carry::{CarriedDamping, DampingImages};
 use super::iteration_matrix::{Correction, IterationFactor};
 use super::mirror_subspace::SymmetricSubspace;
 use super::nonlinear::{FailureReason, NonlinearError, NonlinearStructure};
@@ -69,6 +69,26 @@ struct DynamicResidual {
     scale: f64,
     /// Round-off floor of the internal forces.
     floor: f64,
+}
+
+/// Residual and correction norms of the last two Newton iterates (their ratio is the observed
+/// contraction) and the tolerances of the last one.
+struct NewtonHistory {
+    norms: [f64; 2],
+    target: f64,
+    corrections: [f64; 2],
+    correction_target: f64,
+}
+
+impl Default for NewtonHistory {
+    fn default() -> Self {
+        NewtonHistory {
+            norms: [f64::NAN; 2],
+            target: f64::NAN,
+            corrections: [f64::NAN; 2],
+            correction_target: f64::NAN,
+        }
+    }
 }
 
 /// The implicit integrator of one structure.
@@ -230,6 +250,9 @@ impl<'a> TransientSolver<'a> {
         }
     }
 
+    /// One step from `predictor`: modified Newton on the generalized-α residual, then the
+    /// converged iterate accepted, or on the linear kinematics' unchecked steps the first
+    /// correction accepted unevaluated.
     fn step_from(
         &self,
         state: &DynamicState,
@@ -238,40 +261,18 @@ impl<'a> TransientSolver<'a> {
     ) -> Result<(DynamicState, StepReport), NonlinearError> {
         let o = &self.options;
         let (h, sc) = (o.step, o.scheme);
-        let s = &self.structure.linear;
-        let blocks = s.dofs.owners.len();
         let beta_p = (1.0 - sc.alpha_m) / (h * h * sc.beta * (1.0 - sc.alpha_f));
         let gamma_p = sc.gamma / (h * sc.beta);
         let fail = |reason| NonlinearError {
             reason,
             last_converged_load_factor: state.time,
         };
-        let theta: Vec<f64> = match predictor {
-            Predictor::ConstantVelocity => (0..6 * blocks).map(|i| h * state.velocity[i]).collect(),
-            Predictor::ConstantAcceleration => (0..6 * blocks)
-                .map(|i| {
-                    sc.predicted_increment(
-                        h,
-                        state.velocity[i],
-                        state.algorithmic_acceleration[i],
-                        state.acceleration[i],
-                    )
-                })
-                .collect(),
-        };
+        let theta = self.predicted_increments(state, predictor);
         let mut next = state.clone();
         next.time = state.time + h;
         self.place(state, &theta, &mut next);
         let mut theta = theta;
-        // Linear kinematics with affine loads: the residual is affine in Θ and the iteration
-        // matrix is its exact Jacobian, so r(Θ₀ + δ) = r(Θ₀) + S·δ = 0 up to round-off and the
-        // first correction is accepted unevaluated, except on checked steps.
-        let taken = self.steps_taken.get();
-        self.steps_taken.set(taken + 1);
-        let exact_correction = o.kinematics == Kinematics::Linear
-            && forcing.affine()
-            && predictor == Predictor::ConstantAcceleration
-            && !taken.is_multiple_of(LINEAR_CHECK_STEPS);
+        let exact_correction = self.exact_correction(forcing, predictor);
         // … and then the damping forces are carried: C·Θ_pred and C·v_pred without a product.
         let carry = self.damping.filter(|_| exact_correction).map(|d| {
             let product = |v: &[f64]| self.linear_damping_force(d, v);
@@ -280,26 +281,11 @@ impl<'a> TransientSolver<'a> {
             let c_velocity = images.advance(&sc, h, &c_theta).velocity;
             (images, c_theta, c_velocity)
         });
-        // Residual norms of the last two iterates (their ratio is the observed contraction).
-        let mut norms = [f64::NAN; 2];
-        // The force tolerance of the last iterate; the same for the corrections ‖δ‖.
-        let mut target = f64::NAN;
-        let (mut corrections, mut correction_target) = ([f64::NAN; 2], f64::NAN);
+        let mut history = NewtonHistory::default();
         for it in 1..=o.max_iterations {
             self.kinematic_update(state, &theta, &mut next);
             let lambdas = self.rotation_jacobians(state, &theta);
-            // Modified Newton: the linear kinematics keep one factorisation for the whole run
-            // (constant iteration matrix); the nonlinear one refactorises at the start of a step
-            // once the factor is REFACTOR_STEPS old, and on every iteration once convergence is
-            // slow.
-            let age = self.factor_age.get();
-            let refactor = self.factor.borrow().is_none()
-                || (o.kinematics == Kinematics::Nonlinear
-                    && ((it == 1 && age >= REFACTOR_STEPS)
-                        || it > SLOW_ITERATIONS
-                        || (it > 4
-                            && !(contracting_in_time(norms, target, it)
-                                && contracting_in_time(corrections, correction_target, it)))));
+            let refactor = self.refactor_now(it, &history);
             let DynamicResidual {
                 r,
                 tangent,
@@ -322,56 +308,30 @@ impl<'a> TransientSolver<'a> {
             if !norm.is_finite() {
                 return Err(fail(FailureReason::NotFinite));
             }
-            norms = [norms[1], norm];
-            target = (o.force_tolerance * scale).max(floor);
+            history.norms = [history.norms[1], norm];
+            history.target = (o.force_tolerance * scale).max(floor);
             if refactor {
-                self.factor_age.set(0);
-                let values = tangent.ok_or_else(|| fail(FailureReason::SingularTangent))?;
-                let lu = self
-                    .factorise(values, gamma_p)
+                self.refactorise(tangent, gamma_p)
                     .ok_or_else(|| fail(FailureReason::SingularTangent))?;
-                *self.factor.borrow_mut() = Some(lu);
             }
-            let guard = self.factor.borrow();
-            let lu = guard
-                .as_ref()
-                .ok_or_else(|| fail(FailureReason::SingularTangent))?;
-            let neg: Vec<f64> = r.iter().map(|x| -x).collect();
-            let mirrored = lu.is_mirrored();
-            let Correction {
-                delta,
-                c_delta,
-                outside,
-            } = lu
-                .solve_with_damping(&neg)
-                .ok_or_else(|| fail(FailureReason::SingularTangent))?;
-            // A residual the symmetric subspace cannot represent beyond the tolerance means
-            // asymmetric loads: the run leaves the subspace and refactorises in full.
-            if outside > target {
-                drop(guard);
-                self.mirror_left.set(true);
-                *self.factor.borrow_mut() = None;
+            let Some((correction, mirrored)) = self
+                .newton_correction(&r, history.target)
+                .ok_or_else(|| fail(FailureReason::SingularTangent))?
+            else {
                 continue;
-            }
-            drop(guard);
+            };
+            let Correction { delta, c_delta, .. } = correction;
             let dn = delta.iter().map(|x| x * x).sum::<f64>().sqrt();
             let tn = theta.iter().map(|x| x * x).sum::<f64>().sqrt();
-            corrections = [corrections[1], dn];
-            correction_target = o.displacement_tolerance * (1.0 + tn);
+            history.corrections = [history.corrections[1], dn];
+            history.correction_target = o.displacement_tolerance * (1.0 + tn);
             // Converged at this iterate: its residual is small and so is the correction it
             // asks for. The iterate itself is accepted — the state whose residual was checked
             // and whose loads the forcing evaluated last.
             if norm <= (o.force_tolerance * scale).max(floor)
                 && dn <= o.displacement_tolerance * (1.0 + tn)
             {
-                forcing.accept(&next, true);
-                self.carried.borrow_mut().set(&next, None);
-                self.factor_age.set(self.factor_age.get() + 1);
-                let report = StepReport {
-                    iterations: it,
-                    residual_norm: Some(norm),
-                };
-                return Ok((next, report));
+                return Ok(self.accept_converged(next, forcing, it, norm));
             }
             self.correct(state, &delta, &mut next, &mut theta);
             // Θ read back from the positions carries their round-off asymmetry, which nothing
@@ -385,22 +345,126 @@ impl<'a> TransientSolver<'a> {
             }
             if exact_correction && it == 1 {
                 self.kinematic_update(state, &theta, &mut next);
-                forcing.accept(&next, false);
-                let images = carry.zip(c_delta).map(|((images, c_theta, _), c_delta)| {
-                    let c_theta: Vec<f64> =
-                        c_theta.iter().zip(&c_delta).map(|(a, b)| a + b).collect();
-                    images.advance(&sc, h, &c_theta)
-                });
-                self.carried.borrow_mut().set(&next, images);
-                self.factor_age.set(self.factor_age.get() + 1);
-                let report = StepReport {
-                    iterations: it,
-                    residual_norm: None,
-                };
-                return Ok((next, report));
+                let images = carry.map(|(images, c_theta, _)| (images, c_theta));
+                return Ok(self.accept_unevaluated(next, forcing, images.zip(c_delta), it));
             }
         }
         Err(fail(FailureReason::MaxIterations))
+    }
+
+    /// The predicted increments Θ of the step (constant acceleration or constant velocity).
+    fn predicted_increments(&self, state: &DynamicState, predictor: Predictor) -> Vec<f64> {
+        let (h, sc) = (self.options.step, self.options.scheme);
+        let blocks = self.structure.linear.dofs.owners.len();
+        match predictor {
+            Predictor::ConstantVelocity => (0..6 * blocks).map(|i| h * state.velocity[i]).collect(),
+            Predictor::ConstantAcceleration => (0..6 * blocks)
+                .map(|i| {
+                    sc.predicted_increment(
+                        h,
+                        state.velocity[i],
+                        state.algorithmic_acceleration[i],
+                        state.acceleration[i],
+                    )
+                })
+                .collect(),
+        }
+    }
+
+    /// Linear kinematics with affine loads: the residual is affine in Θ and the iteration
+    /// matrix is its exact Jacobian, so r(Θ₀ + δ) = r(Θ₀) + S·δ = 0 up to round-off and the
+    /// first correction is accepted unevaluated, except on checked steps (counts the step).
+    fn exact_correction(&self, forcing: &dyn Forcing, predictor: Predictor) -> bool {
+        let taken = self.steps_taken.get();
+        self.steps_taken.set(taken + 1);
+        self.options.kinematics == Kinematics::Linear
+            && forcing.affine()
+            && predictor == Predictor::ConstantAcceleration
+            && !taken.is_multiple_of(LINEAR_CHECK_STEPS)
+    }
+
+    /// Modified Newton: the linear kinematics keep one factorisation for the whole run
+    /// (constant iteration matrix); the nonlinear one refactorises at the start of a step once
+    /// the factor is REFACTOR_STEPS old, and on every iteration once convergence is slow.
+    fn refactor_now(&self, it: usize, history: &NewtonHistory) -> bool {
+        let h = history;
+        let age = self.factor_age.get();
+        self.factor.borrow().is_none()
+            || (self.options.kinematics == Kinematics::Nonlinear
+                && ((it == 1 && age >= REFACTOR_STEPS)
+                    || it > SLOW_ITERATIONS
+                    || (it > 4
+                        && !(contracting_in_time(h.norms, h.target, it)
+                            && contracting_in_time(h.corrections, h.correction_target, it)))))
+    }
+
+    /// The Newton correction δ = −S⁻¹·r with the factor in use, and whether it is the
+    /// symmetric subspace's; `Some(None)` when the residual leaves the subspace beyond
+    /// `target` (asymmetric loads): the run then leaves it and refactorises in full.
+    fn newton_correction(&self, r: &[f64], target: f64) -> Option<Option<(Correction, bool)>> {
+        let guard = self.factor.borrow();
+        let lu = guard.as_ref()?;
+        let neg: Vec<f64> = r.iter().map(|x| -x).collect();
+        let mirrored = lu.is_mirrored();
+        let correction = lu.solve_with_damping(&neg)?;
+        drop(guard);
+        if correction.outside > target {
+            self.mirror_left.set(true);
+            *self.factor.borrow_mut() = None;
+            return Some(None);
+        }
+        Some(Some((correction, mirrored)))
+    }
+
+    /// Factorises a fresh iteration matrix (its age zero); `None` when the tangent is missing
+    /// or singular.
+    fn refactorise(&self, tangent: Option<Vec<f64>>, gamma_p: f64) -> Option<()> {
+        self.factor_age.set(0);
+        let lu = self.factorise(tangent?, gamma_p)?;
+        *self.factor.borrow_mut() = Some(lu);
+        Some(())
+    }
+
+    /// Accepts the converged iterate `next`, whose residual was checked.
+    fn accept_converged(
+        &self,
+        next: DynamicState,
+        forcing: &mut dyn Forcing,
+        iterations: usize,
+        norm: f64,
+    ) -> (DynamicState, StepReport) {
+        forcing.accept(&next, true);
+        self.carried.borrow_mut().set(&next, None);
+        self.factor_age.set(self.factor_age.get() + 1);
+        let report = StepReport {
+            iterations,
+            residual_norm: Some(norm),
+        };
+        (next, report)
+    }
+
+    /// Accepts the exactly corrected iterate `next` unevaluated, with the damping images
+    /// carried to it: C·Θ = C·Θ_pred + C·δ.
+    fn accept_unevaluated(
+        &self,
+        next: DynamicState,
+        forcing: &mut dyn Forcing,
+        carry: Option<((DampingImages, Vec<f64>), Vec<f64>)>,
+        iterations: usize,
+    ) -> (DynamicState, StepReport) {
+        let (h, sc) = (self.options.step, self.options.scheme);
+        forcing.accept(&next, false);
+        let images = carry.map(|((images, c_theta), c_delta)| {
+            let c_theta: Vec<f64> = c_theta.iter().zip(&c_delta).map(|(a, b)| a + b).collect();
+            images.advance(&sc, h, &c_theta)
+        });
+        self.carried.borrow_mut().set(&next, images);
+        self.factor_age.set(self.factor_age.get() + 1);
+        let report = StepReport {
+            iterations,
+            residual_norm: None,
+        };
+        (next, report)
     }
 
     /// Configuration at n+1 from the increments Θ: x = x_n + Θ_u, R = R_n·exp(Θ̃_Ω).

@@ -155,9 +155,7 @@ impl TransientSolver<'_> {
     ) -> (Vec<f64>, Option<Vec<f64>>, f64, f64) {
         let s = &self.structure.linear;
         let q = self.linear_displacement(state);
-        let lin = self
-            .structure
-            .external_loads(&self.reference, case, lambda, false);
+        let lin = self.structure.external_loads(&self.reference, case, lambda);
         let kq = s.stiffness.as_ref() * faer::Mat::from_fn(q.len(), 1, |i, _| q[i]);
         let r: Vec<f64> = (0..q.len()).map(|i| kq[(i, 0)] + lin.residual[i]).collect();
         let tangent = with_tangent.then(|| self.structure.stiffness_values());

@@ -12,6 +12,7 @@ use nalgebra::{Matrix6, SMatrix, Vector3, Vector6};
 
 use super::StructureError;
 use super::assembly::LinearStructure;
+use super::beam::Matrix12;
 use super::configuration::Configuration;
 use super::constraints::link_matrix;
 use super::corotational::CoRotationalBeam;
@@ -196,7 +197,8 @@ impl NonlinearStructure {
         &self.pattern
     }
 
-    /// Residual r = f_int(x) − λ·f_ext(x) and its tangent ∂r/∂q (spins for rotations).
+    /// Residual r = f_int(x) − λ·f_ext(x) and, when `with_tangent`, its tangent (for callers
+    /// that decide per iteration: [`Self::residual`] or [`Self::residual_and_tangent`]).
     pub fn linearise(
         &self,
         config: &Configuration,
@@ -204,40 +206,73 @@ impl NonlinearStructure {
         lambda: f64,
         with_tangent: bool,
     ) -> Linearisation {
-        self.assemble(config, loads, lambda, with_tangent, true)
+        if with_tangent {
+            self.residual_and_tangent(config, loads, lambda)
+        } else {
+            self.residual(config, loads, lambda)
+        }
     }
 
-    /// The external part alone, −λ·f_ext(x), and its load stiffness.
+    /// Residual r = f_int(x) − λ·f_ext(x) alone (modified Newton iterations).
+    pub fn residual(&self, config: &Configuration, loads: &LoadCase, lambda: f64) -> Linearisation {
+        let (mut node_res, load_sq) = self.external_node_loads(config, loads, lambda, None);
+        let floor = self.add_internal_forces(config, &mut node_res, None);
+        Linearisation {
+            residual: self.to_dofs(config, &node_res, &[], None),
+            tangent: None,
+            load_norm: load_sq.sqrt(),
+            roundoff_floor: 64.0 * f64::EPSILON * floor,
+        }
+    }
+
+    /// Residual r = f_int(x) − λ·f_ext(x) and its tangent ∂r/∂q (spins for rotations).
+    pub fn residual_and_tangent(
+        &self,
+        config: &Configuration,
+        loads: &LoadCase,
+        lambda: f64,
+    ) -> Linearisation {
+        let mut node_k = vec![None; config.nodes.len()];
+        let mut tangent = self.pattern.zeros();
+        let (mut node_res, load_sq) =
+            self.external_node_loads(config, loads, lambda, Some(&mut node_k));
+        let floor = self.add_internal_forces(config, &mut node_res, Some(&mut tangent));
+        let residual = self.to_dofs(config, &node_res, &node_k, Some(&mut tangent));
+        Linearisation {
+            residual,
+            tangent: Some(tangent),
+            load_norm: load_sq.sqrt(),
+            roundoff_floor: 64.0 * f64::EPSILON * floor,
+        }
+    }
+
+    /// The external part alone, −λ·f_ext(x) (no tangent).
     pub fn external_loads(
         &self,
         config: &Configuration,
         loads: &LoadCase,
         lambda: f64,
-        with_tangent: bool,
     ) -> Linearisation {
-        self.assemble(config, loads, lambda, with_tangent, false)
+        let (node_res, load_sq) = self.external_node_loads(config, loads, lambda, None);
+        Linearisation {
+            residual: self.to_dofs(config, &node_res, &[], None),
+            tangent: None,
+            load_norm: load_sq.sqrt(),
+            roundoff_floor: 0.0,
+        }
     }
 
-    fn assemble(
+    /// −λ·f_ext per node (dead, follower and gravity loads) with ‖λ·f_ext‖², and each node's
+    /// load stiffness into `node_k` when given.
+    fn external_node_loads(
         &self,
         config: &Configuration,
         loads: &LoadCase,
         lambda: f64,
-        with_tangent: bool,
-        internal: bool,
-    ) -> Linearisation {
-        let s = &self.linear;
-        let nn = config.nodes.len();
-        let mut node_res = vec![Vector6::<f64>::zeros(); nn];
-        // Load stiffness per node, only when a tangent is asked for.
-        let mut node_k: Vec<Option<Matrix6<f64>>> = if with_tangent {
-            vec![None; nn]
-        } else {
-            Vec::new()
-        };
-        let mut tangent = with_tangent.then(|| self.pattern.zeros());
+        mut node_k: Option<&mut [Option<Matrix6<f64>>]>,
+    ) -> (Vec<Vector6<f64>>, f64) {
+        let mut node_res = vec![Vector6::<f64>::zeros(); config.nodes.len()];
         let mut load_sq = 0.0;
-        // External loads (subtracted) and their stiffness.
         for l in &loads.dead {
             let f = Vector6::new(
                 l.force.x, l.force.y, l.force.z, l.moment.x, l.moment.y, l.moment.z,
@@ -250,17 +285,17 @@ impl NonlinearStructure {
             let (f, m) = (r * l.force * lambda, r * l.moment * lambda);
             load_sq += f.norm_squared() + m.norm_squared();
             node_res[l.node] -= Vector6::new(f.x, f.y, f.z, m.x, m.y, m.z);
-            if with_tangent {
+            if let Some(node_k) = node_k.as_deref_mut() {
                 // −∂(R·v)/∂w = (R·v)~ for the force and the moment rows.
                 let mut k = Matrix6::zeros();
                 k.fixed_view_mut::<3, 3>(0, 3).copy_from(&f.cross_matrix());
                 k.fixed_view_mut::<3, 3>(3, 3).copy_from(&m.cross_matrix());
-                add_node_k(&mut node_k, l.node, k);
+                add_node_k(node_k, l.node, k);
             }
         }
         if let Some(g) = loads.gravity {
             let g = g * lambda;
-            for (n, body) in s.bodies.iter().enumerate() {
+            for (n, body) in self.linear.bodies.iter().enumerate() {
                 if body.mass == 0.0 {
                     continue;
                 }
@@ -269,30 +304,36 @@ impl NonlinearStructure {
                 let m = rs.cross(&g);
                 load_sq += f.norm_squared() + m.norm_squared();
                 node_res[n] -= Vector6::new(f.x, f.y, f.z, m.x, m.y, m.z);
-                if with_tangent {
+                if let Some(node_k) = node_k.as_deref_mut() {
                     // δ((R s) × g) = g̃ (R s)~ δw, subtracted.
                     let mut k = Matrix6::zeros();
                     k.fixed_view_mut::<3, 3>(3, 3)
                         .copy_from(&(-g.cross_matrix() * rs.cross_matrix()));
-                    add_node_k(&mut node_k, n, k);
+                    add_node_k(node_k, n, k);
                 }
             }
         }
-        // Internal forces.
+        (node_res, load_sq)
+    }
+
+    /// Adds the elements' internal forces to the node residuals and, when given, their
+    /// tangents to `tangent`; returns max ‖K_e‖·|x|·max(1, |r|) (see [`Linearisation`]).
+    fn add_internal_forces(
+        &self,
+        config: &Configuration,
+        node_res: &mut [Vector6<f64>],
+        mut tangent: Option<&mut Vec<f64>>,
+    ) -> f64 {
+        let s = &self.linear;
         let mut floor: f64 = 0.0;
-        let elements = if internal { s.element_nodes.len() } else { 0 };
-        for (e, nodes) in s.element_nodes.iter().enumerate().take(elements) {
+        for (e, nodes) in s.element_nodes.iter().enumerate() {
             let element = &self.elements[e];
-            let res = element.response_with(
-                &config.nodes[nodes[0]],
-                &config.nodes[nodes[1]],
-                tangent.is_some(),
-            );
-            let reach = config.nodes[nodes[0]]
-                .x
-                .amax()
-                .max(config.nodes[nodes[1]].x.amax())
-                .max(1.0);
+            let (n1, n2) = (&config.nodes[nodes[0]], &config.nodes[nodes[1]]);
+            let res = match tangent {
+                Some(_) => element.response(n1, n2),
+                None => element.internal_force(n1, n2),
+            };
+            let reach = n1.x.amax().max(n2.x.amax()).max(1.0);
             // An end on a rigid link passes its force round-off to the master as a moment.
             let lever = nodes
                 .iter()
@@ -302,35 +343,59 @@ impl NonlinearStructure {
             for (k, &n) in nodes.iter().enumerate() {
                 node_res[n] += res.force.fixed_rows::<6>(6 * k);
             }
-            if let Some(t) = tangent.as_mut() {
-                let maps: [_; 2] = [config.link(s, nodes[0]), config.link(s, nodes[1])];
-                for (a, map_a) in maps.iter().enumerate() {
-                    let Some((ra, ba, _)) = map_a else { continue };
-                    for (b, map_b) in maps.iter().enumerate() {
-                        let Some((rb, bb, _)) = map_b else { continue };
-                        let block: Matrix6<f64> =
-                            res.tangent.fixed_view::<6, 6>(6 * a, 6 * b).into_owned();
-                        self.pattern
-                            .add(t, *ra, *rb, &(ba.transpose() * block * bb));
-                    }
-                }
+            if let Some(t) = tangent.as_deref_mut() {
+                self.add_element_tangent(config, nodes, &res.tangent, t);
             }
         }
-        // Map node residuals and load stiffness to the independent DOFs.
+        floor
+    }
+
+    /// Bᵀ·K_e·B of an element whose ends may sit on rigid links, into the pattern.
+    fn add_element_tangent(
+        &self,
+        config: &Configuration,
+        nodes: &[usize; 2],
+        element_tangent: &Matrix12,
+        t: &mut [f64],
+    ) {
+        let s = &self.linear;
+        let maps: [_; 2] = [config.link(s, nodes[0]), config.link(s, nodes[1])];
+        for (a, map_a) in maps.iter().enumerate() {
+            let Some((ra, ba, _)) = map_a else { continue };
+            for (b, map_b) in maps.iter().enumerate() {
+                let Some((rb, bb, _)) = map_b else { continue };
+                let block: Matrix6<f64> = element_tangent
+                    .fixed_view::<6, 6>(6 * a, 6 * b)
+                    .into_owned();
+                self.pattern
+                    .add(t, *ra, *rb, &(ba.transpose() * block * bb));
+            }
+        }
+    }
+
+    /// Node residuals (and, with `tangent`, the load stiffness `node_k` and the turning of the
+    /// slaves' net forces) mapped to the independent DOFs through the rigid links.
+    fn to_dofs(
+        &self,
+        config: &Configuration,
+        node_res: &[Vector6<f64>],
+        node_k: &[Option<Matrix6<f64>>],
+        mut tangent: Option<&mut Vec<f64>>,
+    ) -> Vec<f64> {
+        let s = &self.linear;
         let mut residual = vec![0.0; s.dof_count()];
-        for n in 0..nn {
+        for (n, f) in node_res.iter().enumerate() {
             let Some((first, offset)) = config.link_offset(s, n) else {
                 continue;
             };
             // Bᵀ·[f; m] = [f; m + r × f] without forming B.
-            let f = &node_res[n];
             let force = Vector3::new(f[0], f[1], f[2]);
             let arm = offset.map_or(Vector3::zeros(), |r| r.cross(&force));
             for i in 0..3 {
                 residual[first + i] += f[i];
                 residual[first + 3 + i] += f[3 + i] + arm[i];
             }
-            if let Some(t) = tangent.as_mut() {
+            if let Some(t) = tangent.as_deref_mut() {
                 if let Some(k) = &node_k[n] {
                     let b = link_matrix(offset);
                     self.pattern.add(t, first, first, &(b.transpose() * k * b));
@@ -345,12 +410,7 @@ impl NonlinearStructure {
                 }
             }
         }
-        Linearisation {
-            residual,
-            tangent,
-            load_norm: load_sq.sqrt(),
-            roundoff_floor: 64.0 * f64::EPSILON * floor,
-        }
+        residual
     }
 
     /// Factorises tangent values of the pattern (symbolic analysis reused).
@@ -428,7 +488,7 @@ impl NonlinearStructure {
     ) -> Result<(usize, f64), FailureReason> {
         let mut total_sq = 0.0;
         for it in 1..=o.max_iterations {
-            let lin = self.linearise(config, loads, lambda, true);
+            let lin = self.residual_and_tangent(config, loads, lambda);
             let norm = lin.residual.iter().map(|r| r * r).sum::<f64>().sqrt();
             if !norm.is_finite() {
                 return Err(FailureReason::NotFinite);
@@ -466,7 +526,7 @@ pub fn element_local_forces(
         .iter()
         .zip(&s.elements)
         .map(|(n, e)| {
-            e.response_with(&config.nodes[n[0]], &config.nodes[n[1]], false)
+            e.internal_force(&config.nodes[n[0]], &config.nodes[n[1]])
                 .local_force
         })
         .collect()

@@ -203,7 +203,7 @@ pub(super) fn internal_tangent(
     config: &Configuration,
     loads: &LoadCase,
 ) -> (Vec<f64>, DMatrix<f64>, f64) {
-    let lin = s.linearise(config, loads, 1.0, true);
+    let lin = s.residual_and_tangent(config, loads, 1.0);
     let k = dense(s, lin.tangent.unwrap_or_else(|| s.pattern().zeros()));
     (lin.residual, k, lin.roundoff_floor)
 }
@@ -227,7 +227,7 @@ pub(super) fn equilibrium(
     let n = linear.dof_count();
     let ls = length_scale(linear);
     let residual = |config: &Configuration| -> Result<(Vec<f64>, Vec<f64>, f64, f64), String> {
-        let lin = s.linearise(config, &options.loads, 1.0, false);
+        let lin = s.residual(config, &options.loads, 1.0);
         let (f, lag) = steady_loads(linear, aero, config, speed).map_err(|e| e.to_string())?;
         let r: Vec<f64> = lin.residual.iter().zip(&f).map(|(a, b)| a - b).collect();
         Ok((r, lag, norm(&f), lin.roundoff_floor))

@@ -153,6 +153,44 @@ struct FreeAircraft<'a> {
     cache: RefCell<BTreeMap<u64, SpeedAnalysis>>,
 }
 
+impl<'a> FreeAircraft<'a> {
+    /// The aircraft at the sweep's first speed with its jig basis, the options checked.
+    fn new(model: &ValidatedModel, options: &'a FreeFlutterOptions) -> Result<Self, FlutterError> {
+        let o = &options.flutter;
+        o.check()?;
+        if !(options.gravity.is_finite() && options.gravity > 0.0) {
+            return Err(FlutterError::BadOption {
+                what: "gravity",
+                reason: format!("must be positive, got {}", options.gravity),
+            });
+        }
+        let flight = FlightPoint {
+            density: o.density,
+            airspeed: o.speeds[0],
+            load_factor: 1.0,
+            gravity: options.gravity,
+        };
+        let system = AeroelasticModel::new(model, flight, o.structural_damping, o.vlm)?;
+        let jig = jig_basis(&system.structure.linear, o.modes, o.structural_damping)?;
+        let strips = system.aero.strips().clone();
+        let area: f64 = strips.strips().iter().map(|s| s.area).sum();
+        let chord = strips
+            .strips()
+            .iter()
+            .map(|s| s.chord * s.area)
+            .sum::<f64>()
+            / area;
+        Ok(FreeAircraft {
+            system: RefCell::new(system),
+            strips,
+            jig,
+            chord,
+            options,
+            cache: RefCell::new(BTreeMap::new()),
+        })
+    }
+}
+
 impl FreeAircraft<'_> {
     fn trimmed(&self, speed: f64) -> Result<TrimState, FlutterError> {
         let o = &self.options.flutter;
@@ -277,37 +315,7 @@ pub fn free_flutter_sweep(
     options: &FreeFlutterOptions,
 ) -> Result<FreeStabilityResult, FlutterError> {
     let o = &options.flutter;
-    o.check()?;
-    if !(options.gravity.is_finite() && options.gravity > 0.0) {
-        return Err(FlutterError::BadOption {
-            what: "gravity",
-            reason: format!("must be positive, got {}", options.gravity),
-        });
-    }
-    let flight = FlightPoint {
-        density: o.density,
-        airspeed: o.speeds[0],
-        load_factor: 1.0,
-        gravity: options.gravity,
-    };
-    let system = AeroelasticModel::new(model, flight, o.structural_damping, o.vlm)?;
-    let jig = jig_basis(&system.structure.linear, o.modes, o.structural_damping)?;
-    let strips = system.aero.strips().clone();
-    let area: f64 = strips.strips().iter().map(|s| s.area).sum();
-    let chord = strips
-        .strips()
-        .iter()
-        .map(|s| s.chord * s.area)
-        .sum::<f64>()
-        / area;
-    let aircraft = FreeAircraft {
-        system: RefCell::new(system),
-        strips,
-        jig,
-        chord,
-        options,
-        cache: RefCell::new(BTreeMap::new()),
-    };
+    let aircraft = FreeAircraft::new(model, options)?;
     let analyse = |v: f64| aircraft.analyse(v).map(|a| a.analysis);
     let mut result = sweep(&analyse, &aircraft.jig.omega, o)?;
     result.vlm_corrected = o.vlm;

@@ -277,15 +277,13 @@ impl Wing<'_> {
     }
 }
 
-/// Flutter speed of a clamped wing versus static tip deflection (one point per entry of
-/// `tip_deflections`, each positive) — VALIDATION F3.
-pub fn nonlinear_flutter(
-    model: &ValidatedModel,
+/// The scan's options, the tip deflections (positive), the tip tolerance (positive) and the
+/// gravity (non-negative).
+fn check_options(
     tip_deflections: &[f64],
     options: &NonlinearFlutterOptions,
-) -> Result<Vec<NonlinearFlutterPoint>, FlutterError> {
-    let f = &options.flutter;
-    f.check()?;
+) -> Result<(), FlutterError> {
+    options.flutter.check()?;
     if let Some(&d) = tip_deflections
         .iter()
         .find(|d| !(d.is_finite() && **d > 0.0))
@@ -307,6 +305,18 @@ pub fn nonlinear_flutter(
     if !(options.gravity.is_finite() && options.gravity >= 0.0) {
         return bad("gravity", options.gravity);
     }
+    Ok(())
+}
+
+/// Flutter speed of a clamped wing versus static tip deflection (one point per entry of
+/// `tip_deflections`, each positive) — VALIDATION F3.
+pub fn nonlinear_flutter(
+    model: &ValidatedModel,
+    tip_deflections: &[f64],
+    options: &NonlinearFlutterOptions,
+) -> Result<Vec<NonlinearFlutterPoint>, FlutterError> {
+    let f = &options.flutter;
+    check_options(tip_deflections, options)?;
     let structure = super::structure(model)?;
     let strips = super::strips(model, f.vlm, f.vlm_reflection)?;
     let factors = strips
