@@ -71,6 +71,9 @@ struct DynamicResidual {
     floor: f64,
 }
 
+/// The damping images at the step's start with C·Θ_pred, and C·δ of the accepted correction.
+type CarriedCorrection = ((DampingImages, Vec<f64>), Vec<f64>);
+
 /// Residual and correction norms of the last two Newton iterates (their ratio is the observed
 /// contraction) and the tolerances of the last one.
 struct NewtonHistory {
@@ -449,7 +452,7 @@ impl<'a> TransientSolver<'a> {
         &self,
         next: DynamicState,
         forcing: &mut dyn Forcing,
-        carry: Option<((DampingImages, Vec<f64>), Vec<f64>)>,
+        carry: Option<CarriedCorrection>,
         iterations: usize,
     ) -> (DynamicState, StepReport) {
         let (h, sc) = (self.options.step, self.options.scheme);
