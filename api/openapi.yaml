@@ -513,7 +513,7 @@ components:
                 malformed_json, invalid_document, unsupported_media_type, body_too_large,
                 unreadable_body, invalid_model, invalid_nastran, invalid_value, too_large, invalid_query,
                 unauthorized, not_found, no_route, method_not_allowed, unknown_station,
-                not_ready, no_results, quota_exceeded, store_unavailable, internal.
+                not_ready, no_results, quota_exceeded, store_unavailable, request_timeout, internal.
             message: { type: string }
             path: { type: string, description: JSON path of the offending value. }
             issues:

@@ -6,6 +6,7 @@
 //! Must not: do numerics (they belong to `analysis`/`study`, called through `jobs`).
 
 mod analyses;
+mod connections;
 mod error;
 mod extract;
 mod models;
@@ -21,6 +22,7 @@ use axum::Router;
 use axum::extract::DefaultBodyLimit;
 use axum::routing::{get, post};
 
+pub use connections::ConnectionLimits;
 pub use error::{ApiError, ApiResult};
 pub use ops::Metrics;
 pub use server::{ServeConfig, ServeError, serve, shutdown_signal};

@@ -10,6 +10,7 @@ use std::time::Duration;
 
 use tokio::net::TcpListener;
 
+use super::connections::{ConnectionLimits, request_deadline, serve_connections};
 use super::{AppState, Metrics, ServiceLimits, router};
 use crate::jobs::{WorkerConfig, WorkerPool};
 use crate::store::{DEFAULT_MAX_QUEUED_RUNS, LOCAL_TENANT, Store, StoreError, redact};
@@ -27,6 +28,7 @@ pub struct ServeConfig {
     /// Require an API key on every request even on loopback.
     pub require_keys: bool,
     pub limits: ServiceLimits,
+    pub connections: ConnectionLimits,
 }
 
 /// Why the server did not start or stopped.
@@ -124,16 +126,18 @@ pub async fn serve(config: ServeConfig) -> Result<(), ServeError> {
         }
         let _ = stopping.send(true);
     };
-    let server = std::future::IntoFuture::into_future(
-        axum::serve(listener, router(state)).with_graceful_shutdown(signalled),
-    );
+    let app = router(state).layer(axum::middleware::from_fn_with_state(
+        config.connections.request,
+        request_deadline,
+    ));
+    let server = serve_connections(listener, app, config.connections, signalled);
     let mut signal = shutdown;
     let overdue = async move {
         let _ = signal.wait_for(|stopping| *stopping).await;
         tokio::time::sleep(HTTP_GRACE).await;
     };
     tokio::select! {
-        served = server => served?,
+        () = server => {}
         _ = overdue => tracing::warn!("requests still open {HTTP_GRACE:?} after the signal; closed"),
     }
     if let Some(pool) = pool {

@@ -7,7 +7,7 @@ use std::process::ExitCode;
 use std::time::Duration;
 
 use clap::{Args, Subcommand};
-use flexloads::api::{ServeConfig, ServiceLimits, serve};
+use flexloads::api::{ConnectionLimits, ServeConfig, ServiceLimits, serve};
 use flexloads::jobs::{WorkerConfig, WorkerPool, default_threads};
 use flexloads::store::{DEFAULT_DATABASE_URL, Store};
 
@@ -57,10 +57,40 @@ pub struct ServeArgs {
     /// Largest request body in bytes.
     #[arg(long, env = "FLEXLOADS_MAX_BODY_BYTES", default_value_t = 8 * 1024 * 1024)]
     pub max_body_bytes: usize,
+    /// Seconds a connection may take to send a request head (idle keep-alive included).
+    #[arg(long, env = "FLEXLOADS_HEADER_TIMEOUT_SECONDS", default_value_t = 10.0)]
+    pub header_timeout_seconds: f64,
+    /// Seconds a request may take to be answered, and a response write may wait on its reader.
+    #[arg(
+        long,
+        env = "FLEXLOADS_REQUEST_TIMEOUT_SECONDS",
+        default_value_t = 60.0
+    )]
+    pub request_timeout_seconds: f64,
     #[command(flatten)]
     pub database: DatabaseArgs,
     #[command(flatten)]
     pub worker: WorkerArgs,
+}
+
+impl ServeArgs {
+    fn connections(&self) -> Result<ConnectionLimits, CliError> {
+        let seconds = |name: &str, v: f64| {
+            if v.is_finite() && (0.1..=86_400.0).contains(&v) {
+                Ok(Duration::from_secs_f64(v))
+            } else {
+                Err(CliError::Service(format!(
+                    "--{name} must be between 0.1 and 86400, found {v}"
+                )))
+            }
+        };
+        let request = seconds("request-timeout-seconds", self.request_timeout_seconds)?;
+        Ok(ConnectionLimits {
+            header_read: seconds("header-timeout-seconds", self.header_timeout_seconds)?,
+            request,
+            write_stall: request,
+        })
+    }
 }
 
 #[derive(Debug, Subcommand)]
@@ -116,6 +146,7 @@ pub fn serve_command(args: &ServeArgs) -> Result<ExitCode, CliError> {
             max_body_bytes: args.max_body_bytes,
             ..ServiceLimits::default()
         },
+        connections: args.connections()?,
     };
     runtime()?.block_on(serve(config)).map_err(service_error)?;
     Ok(ExitCode::SUCCESS)
