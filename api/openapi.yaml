@@ -67,10 +67,16 @@ paths:
       security: [{}]
       responses:
         "200":
-          description: "The OpenAPI contract."
+          description: "The OpenAPI contract (YAML text; read as a document it is an OpenAPI 3.1 object)."
           content:
             application/yaml:
-              schema: { type: string }
+              schema:
+                type: object
+                required: [openapi, info, paths]
+                properties:
+                  openapi: { type: string, pattern: "^3\\.1\\." }
+                  info: { type: object }
+                  paths: { type: object }
   /v1/analysis.schema.json:
     get:
       tags: [operations]

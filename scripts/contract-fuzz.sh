@@ -8,8 +8,8 @@
 #
 # Defaults: 40 examples per operation, a fresh SQLite database in a temporary directory (pass
 # postgres://postgres@127.0.0.1:5432/DB for PostgreSQL; the database must exist). The whole
-# run is cut at FUZZ_SECONDS (default 170 s). Needs `pip install schemathesis` (4.x); the
-# script installs it into a virtual environment under target/ when it is missing.
+# run is cut at FUZZ_SECONDS (default 170 s). Uses schemathesis $SCHEMATHESIS_VERSION (pinned
+# below), installed with pip into a virtual environment under the target directory.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 examples="${1:-40}"
@@ -18,11 +18,12 @@ target_dir="${CARGO_TARGET_DIR:-$PWD/target}"
 tmp="$(mktemp -d)"
 database="${2:-sqlite://$tmp/fuzz.db?mode=rwc}"
 
-st="$(command -v st || true)"
-if [ -z "$st" ]; then
-    venv="$target_dir/schemathesis-venv"
-    [ -x "$venv/bin/st" ] || { python3 -m venv "$venv" && "$venv/bin/pip" install --quiet 'schemathesis>=4,<5'; }
-    st="$venv/bin/st"
+version="${SCHEMATHESIS_VERSION:-4.32.5}"
+venv="$target_dir/schemathesis-venv"
+st="$venv/bin/st"
+if ! "$st" --version 2>/dev/null | grep -qF "$version"; then
+    python3 -m venv "$venv"
+    "$venv/bin/pip" install --quiet "schemathesis==$version"
 fi
 
 cargo build --quiet --locked --bin flexloads

@@ -14,11 +14,11 @@ use service_support::faults::{
 use service_support::proxy::Proxy;
 use service_support::{Api, fresh_postgres, query_i64, serve};
 
-/// Length of the outage. It exceeds every timeout that decides what a worker does with the run
-/// in hand: the pool's acquire timeout (3 s) and the test lease (2 s, renewed every 0.67 s), so
-/// each lease held at the cut expires and each result write during it fails, which is how a
-/// 60-s outage under the default 30-s lease behaves; longer would only slow the suite.
-const OUTAGE: Duration = Duration::from_secs(10);
+/// Length of the outage: the 60 s database stop of the issue's acceptance. It exceeds every
+/// timeout that decides what a worker does with the run in hand — the pool's acquire timeout
+/// (3 s), the test lease (2 s, renewed every 0.67 s) and the default 30-s lease — so each lease
+/// held at the cut expires and each result write during it fails.
+const OUTAGE: Duration = Duration::from_secs(60);
 
 #[test]
 fn database_outage_longer_than_the_lease() {
@@ -55,6 +55,16 @@ fn database_outage_longer_than_the_lease() {
     eprintln!(
         "outage: /health 503 after {health_wait:?}, GET /v1/studies/{{id}} 503 after {waited:?}"
     );
+    // Throughout the outage the service keeps failing fast: no request piles up behind the pool.
+    let mut slowest = health_wait;
+    while cut.elapsed() + Duration::from_secs(5) < OUTAGE {
+        std::thread::sleep(Duration::from_secs(5));
+        let t = Instant::now();
+        let (s, health) = api.get("/health");
+        assert_eq!(s, 503, "{health}");
+        slowest = slowest.max(t.elapsed());
+    }
+    assert!(slowest < Duration::from_secs(2), "/health took {slowest:?}");
     std::thread::sleep(OUTAGE.saturating_sub(cut.elapsed()));
     proxy.restore();
 
@@ -63,7 +73,8 @@ fn database_outage_longer_than_the_lease() {
     assert_eq!(count_runs(&db, "failed"), 0);
     assert_eq!(api.ok("/health")["status"], "ok");
     eprintln!(
-        "outage of {OUTAGE:?}: study complete {:?} after the restore, {} claims for {total} runs",
+        "outage of {OUTAGE:?} (/health 503 within {slowest:?} throughout): study complete {:?} \
+         after the restore, {} claims for {total} runs",
         restored.elapsed(),
         query_i64(&db, "SELECT CAST(SUM(attempts) AS BIGINT) FROM runs")[0][0]
     );
