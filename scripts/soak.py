@@ -3,10 +3,11 @@
 read endpoints a dashboard uses, and reports requests per second, p50/p99 latency and errors.
 Loopback only, standard library only, bounded in time.
 
-    scripts/soak.py [--seconds 120] [--readers 8] [--url http://127.0.0.1:PORT]
+    scripts/soak.py [--seconds 120] [--readers 8] [--paper] [--url http://127.0.0.1:PORT]
                     [--database-url URL] [--binary target/debug/flexloads]
 
-Without --url it starts `flexloads serve` on an OS-chosen loopback port (a fresh SQLite
+The study is the GBJ's with one parameter (28 runs), or with --paper the paper study (244
+runs). Without --url it starts `flexloads serve` on an OS-chosen loopback port (a fresh SQLite
 database in a temporary directory unless --database-url is given) and stops it at the end.
 Exit status 1 on any error (a 5xx, a refused or timed-out request) or a study not complete
 within --seconds.
@@ -46,6 +47,8 @@ def request(base, method, path, body=None, timeout=30):
 
 
 def start_server(binary, database_url):
+    if not os.access(binary, os.X_OK):
+        sys.exit(f"{binary} not found: run `cargo build --bin flexloads` or pass --binary")
     proc = subprocess.Popen(
         [binary, "serve", "--bind", "127.0.0.1:0", "--database-url", database_url],
         stdout=subprocess.PIPE,
@@ -65,7 +68,7 @@ def start_server(binary, database_url):
     sys.exit("the server did not start")
 
 
-def submit_study(base):
+def submit_study(base, paper):
     with open(os.path.join(ROOT, "examples", "gbj.json")) as f:
         model = json.load(f)
     s, body = request(base, "POST", "/v1/models", model)
@@ -74,6 +77,12 @@ def submit_study(base):
     with open(os.path.join(ROOT, "examples", "gbj-paper-study.json")) as f:
         study = json.load(f)
     study["model"] = json.loads(body)["id"]
+    if not paper:
+        # One parameter, 7 design points x 2 gusts x 2 kinematics = 28 runs (the fault suite's).
+        study["parameters"] = [
+            {"parameter": "engine_mass", "baseline": 0.0, "lower": -0.03, "upper": 0.03,
+             "step": 0.01, "scheme": "central"}
+        ]
     s, body = request(base, "POST", "/v1/studies", study)
     if s != 202:
         sys.exit(f"study submission: {s} {body[:300]!r}")
@@ -127,6 +136,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seconds", type=float, default=120.0)
     ap.add_argument("--readers", type=int, default=8)
+    ap.add_argument("--paper", action="store_true", help="the full GBJ paper study (244 runs)")
     ap.add_argument("--url")
     ap.add_argument("--database-url")
     target = os.environ.get("CARGO_TARGET_DIR", os.path.join(ROOT, "target"))
@@ -142,7 +152,7 @@ def main():
     if not loopback(base):
         sys.exit(f"{base} is not a loopback address")
     try:
-        study, total = submit_study(base)
+        study, total = submit_study(base, args.paper)
         tally, stop = Tally(), threading.Event()
         threads = [
             threading.Thread(target=reader, args=(base, study, tally, stop))
