@@ -165,7 +165,7 @@ def main():
         while time.perf_counter() - start < args.seconds:
             s, body = request(base, "GET", f"/v1/studies/{study}")
             status = json.loads(body).get("status") if s == 200 else None
-            if status in ("done", "failed", "cancelled"):
+            if status in ("completed", "failed", "cancelled"):
                 break
             time.sleep(0.5)
         elapsed = time.perf_counter() - start
@@ -188,7 +188,7 @@ def main():
     )
     for key, count in sorted(tally.errors.items()):
         print(f"  {count} × {key}")
-    return 0 if n_err == 0 and status == "done" else 1
+    return 0 if n_err == 0 and status == "completed" else 1
 
 
 if __name__ == "__main__":
