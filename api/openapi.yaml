@@ -67,10 +67,16 @@ paths:
       security: [{}]
       responses:
         "200":
-          description: "The OpenAPI contract."
+          description: "The OpenAPI contract (YAML text; read as a document it is an OpenAPI 3.1 object)."
           content:
             application/yaml:
-              schema: { type: string }
+              schema:
+                type: object
+                required: [openapi, info, paths]
+                properties:
+                  openapi: { type: string, pattern: "^3\\.1\\." }
+                  info: { type: object }
+                  paths: { type: object }
   /v1/analysis.schema.json:
     get:
       tags: [operations]
@@ -513,7 +519,7 @@ components:
                 malformed_json, invalid_document, unsupported_media_type, body_too_large,
                 unreadable_body, invalid_model, invalid_nastran, invalid_value, too_large, invalid_query,
                 unauthorized, not_found, no_route, method_not_allowed, unknown_station,
-                not_ready, no_results, quota_exceeded, store_unavailable, internal.
+                not_ready, no_results, quota_exceeded, store_unavailable, request_timeout, internal.
             message: { type: string }
             path: { type: string, description: JSON path of the offending value. }
             issues:
