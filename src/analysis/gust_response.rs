@@ -7,13 +7,14 @@
 
 use std::time::Instant;
 
-use nalgebra::{SVector, Vector3};
+use nalgebra::{Matrix3, SVector, Vector3};
 use serde::Serialize;
 
 use super::aero_forcing::AeroForcing;
 use super::aeroelastic::AeroelasticModel;
 use super::flight_motion::{MotionRecorder, RigidBodyHistory, TipDeflectionHistory};
 use super::result_numbers::{NOISE_FLOOR_RELATIVE, NoiseFloor, on_step_grid};
+use super::station_axes::{StationAxesHistory, element_to_station, station_components};
 use super::trim::{MAX_TRIM_INCIDENCE_DEG, TrimState};
 use crate::aero::GustEncounter;
 use crate::model::ValidatedModel;
@@ -59,6 +60,9 @@ pub struct StationHistory {
     pub torsion: Vec<f64>,
     /// Out-of-plane shear [N].
     pub shear: Vec<f64>,
+    /// Fx … Mz in the station's own axes, when it has them.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub axes: Option<StationAxesHistory>,
 }
 
 /// Peak of a history: value and time.
@@ -152,6 +156,19 @@ pub fn station_loads(
     element: usize,
     end: usize,
 ) -> [f64; 4] {
+    let (f, m) = element_end_loads(system, kinematics, state, element, end);
+    [m.z, m.y, m.x, f.y]
+}
+
+/// Force and moment at one end of an element, exerted by the outboard part on the inboard
+/// part, in the element's axes (co-rotated in nonlinear runs) [N, N·m].
+pub fn element_end_loads(
+    system: &AeroelasticModel,
+    kinematics: Kinematics,
+    state: &DynamicState,
+    element: usize,
+    end: usize,
+) -> (Vector3<f64>, Vector3<f64>) {
     let s = &system.structure;
     let nodes = s.linear.element_nodes[element];
     let sign = if end == 0 { -1.0 } else { 1.0 };
@@ -172,7 +189,7 @@ pub fn station_loads(
                     res.force[6 * end + 4],
                     res.force[6 * end + 5],
                 );
-            [sign * m.z, sign * m.y, sign * m.x, sign * f.y]
+            (f * sign, m * sign)
         }
         Kinematics::Linear => {
             let mut u = SVector::<f64, 12>::zeros();
@@ -185,12 +202,10 @@ pub fn station_loads(
             let f = s.linear.local_stiffness[element]
                 * (transformation(&s.linear.frames[element].rotation) * u);
             let o = 6 * end;
-            [
-                sign * f[o + 5],
-                sign * f[o + 4],
-                sign * f[o + 3],
-                sign * f[o + 1],
-            ]
+            (
+                Vector3::new(f[o], f[o + 1], f[o + 2]) * sign,
+                Vector3::new(f[o + 3], f[o + 4], f[o + 5]) * sign,
+            )
         }
     }
 }
@@ -240,15 +255,27 @@ pub fn gust_response(
             in_plane_moment: vec![],
             torsion: vec![],
             shear: vec![],
+            axes: s.axes.map(|_| StationAxesHistory::default()),
+        })
+        .collect();
+    let to_station: Vec<Option<Matrix3<f64>>> = stations
+        .iter()
+        .map(|s| {
+            s.axes.as_ref().map(|rows| {
+                element_to_station(rows, &system.structure.linear.frames[s.element].rotation)
+            })
         })
         .collect();
     let record = |h: &mut Vec<StationHistory>, st: &DynamicState| {
-        for (hist, station) in h.iter_mut().zip(stations) {
-            let l = station_loads(system, kinematics, st, station.element, station.end);
-            hist.bending_moment.push(l[0]);
-            hist.in_plane_moment.push(l[1]);
-            hist.torsion.push(l[2]);
-            hist.shear.push(l[3]);
+        for ((hist, station), c) in h.iter_mut().zip(stations).zip(&to_station) {
+            let (f, m) = element_end_loads(system, kinematics, st, station.element, station.end);
+            hist.bending_moment.push(m.z);
+            hist.in_plane_moment.push(m.y);
+            hist.torsion.push(m.x);
+            hist.shear.push(f.y);
+            if let (Some(axes), Some(c)) = (&mut hist.axes, c) {
+                axes.push(station_components(c, &f, &m));
+            }
         }
     };
     record(&mut histories, &state);

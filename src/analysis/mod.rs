@@ -11,6 +11,7 @@ mod request;
 mod request_check;
 mod result_numbers;
 mod run_result;
+mod station_axes;
 mod steady_aero;
 mod step_check;
 mod trim;
@@ -33,7 +34,7 @@ pub use flutter::{
 };
 pub use gust_response::{
     GustResponse, GustRunError, GustRunOptions, Peak, RunDiagnostics, StationHistory, StationPeaks,
-    gust_response, station_loads,
+    element_end_loads, gust_response, station_loads,
 };
 pub use model_summary::{
     AeroSummary, Counts, ModeSummary, ModelSummary, SUMMARY_MODES, SpanwiseLiftSlope, SummaryError,
@@ -54,6 +55,7 @@ pub use run_result::{
     LoadPeaks, MissingPeaks, Quantity, RunPeaks, RunResult, StationResult, TipResult, peaks_of,
     run_units,
 };
+pub use station_axes::{StationAxesHistory, element_to_station, station_components};
 pub use step_check::{
     INCREMENT_STEP_TOLERANCE, IncrementStepChange, NEGLIGIBLE_INCREMENT, NEGLIGIBLE_LOAD,
     RunStepChange, STEP_TOLERANCE, StationStepChange, StepConvergence, step_convergence,

@@ -39,16 +39,44 @@ pub enum Quantity {
     /// Elastic deflection of a lifting-surface tip from the jig along the body z axis, positive
     /// up, 1-g shape included [m].
     TipDeflection,
+    /// Section force along the station's own x axis (a station with `axes`) [N].
+    Fx,
+    /// Section force along the station's own y axis [N].
+    Fy,
+    /// Section force along the station's own z axis [N].
+    Fz,
+    /// Section moment about the station's own x axis [N·m].
+    Mx,
+    /// Section moment about the station's own y axis [N·m].
+    My,
+    /// Section moment about the station's own z axis [N·m].
+    Mz,
 }
 
 impl Quantity {
     /// Every quantity, in the order above.
-    pub const ALL: [Quantity; 5] = [
+    pub const ALL: [Quantity; 11] = [
         Quantity::BendingMoment,
         Quantity::InPlaneMoment,
         Quantity::Torsion,
         Quantity::Shear,
         Quantity::TipDeflection,
+        Quantity::Fx,
+        Quantity::Fy,
+        Quantity::Fz,
+        Quantity::Mx,
+        Quantity::My,
+        Quantity::Mz,
+    ];
+
+    /// The six loads in a station's own axes, in the order Fx, Fy, Fz, Mx, My, Mz.
+    pub const STATION_AXES: [Quantity; 6] = [
+        Quantity::Fx,
+        Quantity::Fy,
+        Quantity::Fz,
+        Quantity::Mx,
+        Quantity::My,
+        Quantity::Mz,
     ];
 
     /// The JSON name (`bending_moment`, …).
@@ -59,14 +87,25 @@ impl Quantity {
             Quantity::Torsion => "torsion",
             Quantity::Shear => "shear",
             Quantity::TipDeflection => "tip_deflection",
+            Quantity::Fx => "fx",
+            Quantity::Fy => "fy",
+            Quantity::Fz => "fz",
+            Quantity::Mx => "mx",
+            Quantity::My => "my",
+            Quantity::Mz => "mz",
         }
     }
 
     /// SI unit of its values.
     pub fn unit(self) -> &'static str {
         match self {
-            Quantity::BendingMoment | Quantity::InPlaneMoment | Quantity::Torsion => "N·m",
-            Quantity::Shear => "N",
+            Quantity::BendingMoment
+            | Quantity::InPlaneMoment
+            | Quantity::Torsion
+            | Quantity::Mx
+            | Quantity::My
+            | Quantity::Mz => "N·m",
+            Quantity::Shear | Quantity::Fx | Quantity::Fy | Quantity::Fz => "N",
             Quantity::TipDeflection => "m",
         }
     }
@@ -79,7 +118,18 @@ impl Quantity {
             Quantity::Torsion => "torsion",
             Quantity::Shear => "out-of-plane shear",
             Quantity::TipDeflection => "tip deflection",
+            Quantity::Fx => "force along the station's x axis",
+            Quantity::Fy => "force along the station's y axis",
+            Quantity::Fz => "force along the station's z axis",
+            Quantity::Mx => "moment about the station's x axis",
+            Quantity::My => "moment about the station's y axis",
+            Quantity::Mz => "moment about the station's z axis",
         }
+    }
+
+    /// True for the six loads in a station's own axes (only stations with `axes` have them).
+    pub fn in_station_axes(self) -> bool {
+        Quantity::STATION_AXES.contains(&self)
     }
 
     /// True for the loads of a monitoring station, false for the deflection of a tip.
@@ -130,6 +180,19 @@ pub struct StationResult {
     pub torsion: Option<LoadPeaks>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub shear: Option<LoadPeaks>,
+    /// Fx … Mz in the station's own axes; only for a station with `axes`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fx: Option<LoadPeaks>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fy: Option<LoadPeaks>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fz: Option<LoadPeaks>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mx: Option<LoadPeaks>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub my: Option<LoadPeaks>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mz: Option<LoadPeaks>,
 }
 
 impl StationResult {
@@ -147,6 +210,12 @@ impl StationResult {
             Quantity::Torsion => self.torsion,
             Quantity::Shear => self.shear,
             Quantity::TipDeflection => None,
+            Quantity::Fx => self.fx,
+            Quantity::Fy => self.fy,
+            Quantity::Fz => self.fz,
+            Quantity::Mx => self.mx,
+            Quantity::My => self.my,
+            Quantity::Mz => self.mz,
         }
     }
 }
@@ -246,6 +315,14 @@ impl RunResult {
                 .iter()
                 .map(|s| {
                     let bending = LoadPeaks::of(&s.bending_moment, times, floor.moment);
+                    let own = s.axes.as_ref().map(|a| {
+                        let series = a.series();
+                        std::array::from_fn::<LoadPeaks, 6, _>(|k| {
+                            let floor = if k < 3 { floor.shear } else { floor.moment };
+                            LoadPeaks::of(series[k], times, floor)
+                        })
+                    });
+                    let own_peak = |k: usize| own.map(|o| o[k]);
                     StationResult {
                         station: s.name.clone(),
                         one_g: bending.one_g,
@@ -260,6 +337,12 @@ impl RunResult {
                         )),
                         torsion: Some(LoadPeaks::of(&s.torsion, times, floor.moment)),
                         shear: Some(LoadPeaks::of(&s.shear, times, floor.shear)),
+                        fx: own_peak(0),
+                        fy: own_peak(1),
+                        fz: own_peak(2),
+                        mx: own_peak(3),
+                        my: own_peak(4),
+                        mz: own_peak(5),
                     }
                 })
                 .collect(),
@@ -280,7 +363,11 @@ impl RunResult {
                 .collect(),
             diagnostics: response.diagnostics,
             noise_floor: floor,
-            units: run_units(),
+            units: if response.stations.iter().any(|s| s.axes.is_some()) {
+                run_units_with_station_axes()
+            } else {
+                run_units()
+            },
             inputs: None,
         }
     }
@@ -289,6 +376,23 @@ impl RunResult {
     pub fn peaks_of(&self, name: &str, quantity: Quantity) -> Result<LoadPeaks, MissingPeaks> {
         peaks_of(&self.stations, &self.tips, name, quantity)
     }
+}
+
+/// [`run_units`] and those of the loads in stations' own axes (`stations[].fx.max`, …).
+pub fn run_units_with_station_axes() -> BTreeMap<String, &'static str> {
+    let mut u = run_units();
+    for q in Quantity::STATION_AXES {
+        for (field, unit) in [
+            ("one_g", q.unit()),
+            ("max", q.unit()),
+            ("min", q.unit()),
+            ("max_time", TIME_UNIT),
+            ("min_time", TIME_UNIT),
+        ] {
+            u.insert(format!("stations[].{}.{field}", q.name()), unit);
+        }
+    }
+    u
 }
 
 /// Units of a [`RunResult`]'s fields (the trim report's angles carry theirs in the name, `_deg`).

@@ -12,7 +12,9 @@ use super::{CliError, read};
 /// What to import.
 #[derive(Debug, Subcommand)]
 pub enum ImportCommand {
-    /// Nastran bulk data (GRID, CBAR, CONM2, RBE2, CAERO1, AESURF, MONPNT1…) as a stick model.
+    /// Nastran bulk data as a stick model: GRID, CORD2R, CORD1R, CBAR, CBEAM, PBAR, PBARL, PBEAM,
+    /// MAT1, CONM2, CONM1, RBE2, RBAR, SPC, SPC1, CAERO1, PAERO1, AEFACT, AESURF, AELIST,
+    /// MONPNT1, AECOMP, SET1 (docs/nastran.md).
     Nastran(NastranArgs),
 }
 

@@ -8,8 +8,8 @@ use std::sync::{Arc, Mutex, OnceLock};
 
 use super::run_spec::{RunSpec, run_provenance};
 use crate::analysis::{
-    AeroelasticModel, FlightPoint, GustResponse, GustRunOptions, RunResult, STANDARD_GRAVITY,
-    TrimState, gust_response, trim,
+    AeroelasticModel, FlightPoint, GustResponse, GustRunOptions, Quantity, RunResult,
+    STANDARD_GRAVITY, TrimState, gust_response, trim,
 };
 use crate::kinematics::Kinematics;
 use crate::model::{StickModel, ValidatedModel};
@@ -163,7 +163,8 @@ pub fn execute(
     }
 }
 
-/// The quantities stored per monitoring station; series are named `station/quantity`.
+/// The quantities stored per monitoring station; series are named `station/quantity`. A
+/// station with its own axes also stores `station/fx` … `station/mz`.
 pub const QUANTITIES: [&str; 4] = ["bending_moment", "in_plane_moment", "torsion", "shear"];
 
 /// Series group of the rigid-body states (`rigid_body/plunge`, …); tips store `tip/deflection`.
@@ -188,6 +189,11 @@ fn histories(r: &GustResponse) -> SeriesSet {
                 .zip([&s.bending_moment, &s.in_plane_moment, &s.torsion, &s.shear])
         {
             push(format!("{}/{q}", s.name), values);
+        }
+        if let Some(axes) = &s.axes {
+            for (q, values) in Quantity::STATION_AXES.iter().zip(axes.series()) {
+                push(format!("{}/{}", s.name, q.name()), values);
+            }
         }
     }
     for (q, _, values) in r.rigid_body.series() {

@@ -354,6 +354,31 @@ pub struct MonitoringStation {
     pub element: String,
     /// The end of the element where the loads are recovered.
     pub end: ElementEnd,
+    /// The station's own axes (like MONPNT1's CD): the six load components Fx … Mz are also
+    /// reported along them. Absent: only the element-axes loads.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub axes: Option<StationAxes>,
+}
+
+/// A right-handed orthonormal frame given by its three axes as unit vectors in the model's
+/// axes (each within 1e-6 of unit length and of orthogonal to the others). In nonlinear runs
+/// the frame turns with the station's element (it is fixed relative to the element's jig axes).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct StationAxes {
+    /// The station's x axis [-].
+    pub x: [f64; 3],
+    /// The station's y axis [-].
+    pub y: [f64; 3],
+    /// The station's z axis, x × y [-].
+    pub z: [f64; 3],
+}
+
+impl StationAxes {
+    /// The axes as the rows of a rotation matrix: components along them = rows · vector.
+    pub fn rows(&self) -> [[f64; 3]; 3] {
+        [self.x, self.y, self.z]
+    }
 }
 
 impl StickModel {

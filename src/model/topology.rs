@@ -40,11 +40,13 @@ pub struct LinkEntry {
 }
 
 /// A monitoring station resolved to a flat element index and end (0 = A, 1 = B).
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct StationEntry {
     pub name: String,
     pub element: usize,
     pub end: usize,
+    /// The station's own axes as rows in model axes (validated orthonormal, right-handed).
+    pub axes: Option<[[f64; 3]; 3]>,
 }
 
 /// Flat, index-resolved view of a stick model.

@@ -9,12 +9,12 @@ use std::collections::{BTreeMap, BTreeSet};
 use nalgebra::Vector3;
 
 use super::error::{ModelError, ValidationIssue};
-use super::stick::{
-    BeamElement, Boundary, Component, ComponentKind, NodeRef, STICK_MODEL_SCHEMA, StickModel,
-};
-use super::topology::{ElementEntry, LinkEntry, MassEntry, NodeEntry, StationEntry, Topology};
+use super::stick::{BeamElement, Component, ComponentKind, STICK_MODEL_SCHEMA, StickModel};
+use super::topology::{ElementEntry, MassEntry, NodeEntry, Topology};
 
 mod members;
+mod references;
+mod stations;
 mod whole_model;
 
 /// Relative tolerance under which an orientation vector counts as parallel to its element.
@@ -161,6 +161,34 @@ impl Validator {
     }
 
     fn run(&mut self, m: &StickModel) -> Topology {
+        self.header(m);
+        let names = self.component_names(m);
+        let mut topo = Topology::default();
+        let node_ids = self.nodes(m, &mut topo);
+        let extent = model_extent(&topo);
+        for (ci, c) in m.components.iter().enumerate() {
+            self.component(ci, c, &node_ids[ci], &mut topo, extent);
+        }
+        let refs = references::References {
+            names: &names,
+            node_ids: &node_ids,
+            node_start: &topo.component_node_start,
+        };
+        let clamped = self.boundary(m, &refs);
+        let links = self.connections(m, &refs, &clamped);
+        topo.clamped = clamped;
+        topo.links = links;
+        self.link_cycles(&topo);
+        self.monitoring_stations(m, &names, &mut topo);
+        if self.errors.is_empty() {
+            self.connectivity(m, &topo);
+            self.rigid_body_inertia(m, &topo);
+        }
+        topo
+    }
+
+    /// The schema identifier and a non-empty component list.
+    fn header(&mut self, m: &StickModel) {
         if m.schema != STICK_MODEL_SCHEMA {
             self.error(
                 "$.schema".into(),
@@ -177,7 +205,10 @@ impl Validator {
                 "none".into(),
             );
         }
-        let mut topo = Topology::default();
+    }
+
+    /// Component index by name; empty and repeated names reported.
+    fn component_names<'m>(&mut self, m: &'m StickModel) -> BTreeMap<&'m str, usize> {
         let mut names: BTreeMap<&str, usize> = BTreeMap::new();
         for (ci, c) in m.components.iter().enumerate() {
             let path = format!("$.components[{ci}].name");
@@ -198,7 +229,16 @@ impl Validator {
                 );
             }
         }
-        // Nodes first, so that every later reference can be resolved.
+        names
+    }
+
+    /// Every node, first, so that every later reference can be resolved: node index by id per
+    /// component.
+    fn nodes<'m>(
+        &mut self,
+        m: &'m StickModel,
+        topo: &mut Topology,
+    ) -> Vec<BTreeMap<&'m str, usize>> {
         let mut node_ids: Vec<BTreeMap<&str, usize>> = Vec::with_capacity(m.components.len());
         for (ci, c) in m.components.iter().enumerate() {
             topo.component_node_start.push(topo.nodes.len());
@@ -215,18 +255,7 @@ impl Validator {
                 } else {
                     ids.insert(n.id.as_str(), ni);
                 }
-                if self.finite_vec(format!("{path}.position"), &n.position) {
-                    for (k, x) in n.position.iter().enumerate() {
-                        if x.abs() > MAX_COORDINATE {
-                            self.error(
-                                format!("{path}.position[{k}]"),
-                                "position_out_of_range",
-                                &format!("a coordinate within ±{MAX_COORDINATE:e} m of the origin"),
-                                format!("{x:e}"),
-                            );
-                        }
-                    }
-                }
+                self.node_position(&path, &n.position);
                 topo.nodes.push(NodeEntry {
                     component: ci,
                     local: ni,
@@ -235,143 +264,23 @@ impl Validator {
             }
             node_ids.push(ids);
         }
-        let extent = model_extent(&topo);
-        for (ci, c) in m.components.iter().enumerate() {
-            self.component(ci, c, &node_ids[ci], &mut topo, extent);
-        }
-        let resolve = |r: &NodeRef| -> Result<usize, (&'static str, String, String)> {
-            let ci = *names.get(r.component.as_str()).ok_or_else(|| {
-                (
-                    "unknown_component",
-                    "the name of a component of this model".to_string(),
-                    format!("\"{}\"", r.component),
-                )
-            })?;
-            let ni = *node_ids[ci].get(r.node.as_str()).ok_or_else(|| {
-                (
-                    "unknown_node",
-                    format!("a node of component \"{}\"", r.component),
-                    format!("\"{}\"", r.node),
-                )
-            })?;
-            Ok(topo.component_node_start[ci] + ni)
-        };
-        let resolve_or_report = |v: &mut Validator, path: String, r: &NodeRef| match resolve(r) {
-            Ok(i) => Some(i),
-            Err((code, expected, found)) => {
-                let field = if code == "unknown_component" {
-                    "component"
-                } else {
-                    "node"
-                };
-                v.error(format!("{path}.{field}"), code, &expected, found);
-                None
-            }
-        };
-        // Boundary conditions.
-        if let Boundary::Clamped { nodes } = &m.boundary {
-            if nodes.is_empty() {
-                self.error(
-                    "$.boundary.nodes".into(),
-                    "no_clamped_nodes",
-                    "at least one clamped node",
-                    "an empty list".into(),
-                );
-            }
-            for (i, r) in nodes.iter().enumerate() {
-                if let Some(n) = resolve_or_report(self, format!("$.boundary.nodes[{i}]"), r) {
-                    topo.clamped.push(n);
+        node_ids
+    }
+
+    /// Finite coordinates within ±[`MAX_COORDINATE`] of the origin.
+    fn node_position(&mut self, path: &str, position: &[f64; 3]) {
+        if self.finite_vec(format!("{path}.position"), position) {
+            for (k, x) in position.iter().enumerate() {
+                if x.abs() > MAX_COORDINATE {
+                    self.error(
+                        format!("{path}.position[{k}]"),
+                        "position_out_of_range",
+                        &format!("a coordinate within ±{MAX_COORDINATE:e} m of the origin"),
+                        format!("{x:e}"),
+                    );
                 }
             }
         }
-        // Rigid connections.
-        let mut slave_of: BTreeMap<usize, usize> = BTreeMap::new();
-        for (i, c) in m.connections.iter().enumerate() {
-            let path = format!("$.connections[{i}]");
-            let master = resolve_or_report(self, format!("{path}.master"), &c.master);
-            let slave = resolve_or_report(self, format!("{path}.slave"), &c.slave);
-            let (Some(master), Some(slave)) = (master, slave) else {
-                continue;
-            };
-            if master == slave {
-                self.error(
-                    format!("{path}.slave"),
-                    "self_connection",
-                    "a node other than the master",
-                    "the master node itself".into(),
-                );
-                continue;
-            }
-            if slave_of.insert(slave, i).is_some() {
-                self.error(
-                    format!("{path}.slave"),
-                    "slave_twice",
-                    "a node that is the slave of one connection only",
-                    "a node already dependent on another connection".into(),
-                );
-                continue;
-            }
-            if topo.clamped.contains(&slave) {
-                self.error(
-                    format!("{path}.slave"),
-                    "clamped_slave",
-                    "a free node (a clamped node cannot also follow a master)",
-                    "a clamped node".into(),
-                );
-                continue;
-            }
-            topo.links.push(LinkEntry {
-                connection: i,
-                master,
-                slave,
-            });
-        }
-        self.link_cycles(&topo);
-        // Monitoring stations.
-        let mut station_names = BTreeSet::new();
-        for (i, s) in m.monitoring_stations.iter().enumerate() {
-            let path = format!("$.monitoring_stations[{i}]");
-            if !station_names.insert(s.name.as_str()) {
-                self.error(
-                    format!("{path}.name"),
-                    "duplicate_station",
-                    "a unique station name",
-                    format!("\"{}\" again", s.name),
-                );
-            }
-            let Some(&ci) = names.get(s.component.as_str()) else {
-                self.error(
-                    format!("{path}.component"),
-                    "unknown_component",
-                    "the name of a component of this model",
-                    format!("\"{}\"", s.component),
-                );
-                continue;
-            };
-            match topo.elements.iter().position(|e| {
-                e.component == ci && m.components[ci].elements[e.local].id == s.element
-            }) {
-                Some(e) => topo.stations.push(StationEntry {
-                    name: s.name.clone(),
-                    element: e,
-                    end: match s.end {
-                        super::stick::ElementEnd::A => 0,
-                        super::stick::ElementEnd::B => 1,
-                    },
-                }),
-                None => self.error(
-                    format!("{path}.element"),
-                    "unknown_element",
-                    &format!("an element of component \"{}\"", s.component),
-                    format!("\"{}\"", s.element),
-                ),
-            }
-        }
-        if self.errors.is_empty() {
-            self.connectivity(m, &topo);
-            self.rigid_body_inertia(m, &topo);
-        }
-        topo
     }
 
     fn component(
@@ -383,7 +292,6 @@ impl Validator {
         extent: f64,
     ) {
         let base = format!("$.components[{ci}]");
-        let start = topo.component_node_start[ci];
         let mut element_ids = BTreeSet::new();
         for (ei, e) in c.elements.iter().enumerate() {
             let path = format!("{base}.elements[{ei}]");
@@ -395,75 +303,121 @@ impl Validator {
                     format!("\"{}\" again", e.id),
                 );
             }
-            let mut ends = [None, None];
-            for (k, nid) in e.nodes.iter().enumerate() {
-                match ids.get(nid.as_str()) {
-                    Some(&ni) => ends[k] = Some(start + ni),
-                    None => self.error(
-                        format!("{path}.nodes[{k}]"),
-                        "missing_node",
-                        &format!("a node id of component \"{}\"", c.name),
-                        format!("\"{nid}\""),
-                    ),
-                }
-            }
-            self.section(&format!("{path}.section"), &e.section);
-            let orientation_ok = self.finite_vec(format!("{path}.orientation"), &e.orientation);
-            let (Some(a), Some(b)) = (ends[0], ends[1]) else {
-                continue;
-            };
-            let axis = topo.nodes[b].position - topo.nodes[a].position;
-            let length = axis.norm();
-            if !length.is_finite() {
-                continue; // positions already reported
-            }
-            if length <= ZERO_LENGTH_FRACTION * extent {
-                self.error(
-                    format!("{path}.nodes"),
-                    "zero_length_element",
-                    "two nodes at distinct positions",
-                    format!("length {length:e} m"),
-                );
-                continue;
-            }
-            if orientation_ok {
-                let raw = Vector3::from(e.orientation);
-                let scale = raw.amax();
-                let v = if scale > 0.0 { raw / scale } else { raw };
-                let vn = v.norm();
-                if vn == 0.0 {
-                    self.error(
-                        format!("{path}.orientation"),
-                        "zero_orientation",
-                        "a non-zero orientation vector",
-                        fmt_vec(&e.orientation),
-                    );
-                } else if axis.cross(&v).norm() / (length * vn) < PARALLEL_SINE {
-                    self.error(
-                        format!("{path}.orientation"),
-                        "orientation_parallel",
-                        "an orientation vector not parallel to the element axis",
-                        format!("{} along the element", fmt_vec(&e.orientation)),
-                    );
-                }
-            }
-            if e.section.cg_offset != 0.0 {
-                let x = axis / length;
-                if (1.0 - x.x * x.x).max(0.0).sqrt() < PARALLEL_SINE {
-                    self.error(
-                        format!("{path}.section.cg_offset"),
-                        "no_chordwise_direction",
-                        "0 for an element along the x axis (the chordwise direction is undefined)",
-                        e.section.cg_offset.to_string(),
-                    );
-                }
-            }
-            topo.elements.push(ElementEntry {
-                component: ci,
-                local: ei,
-                nodes: [a, b],
-            });
+            self.element(ci, ei, c, ids, topo, extent);
         }
+        self.lumped_masses(&base, ci, c, ids, topo);
+        for (si, ls) in c.lifting_surfaces.iter().enumerate() {
+            self.lifting_surface(&format!("{base}.lifting_surfaces[{si}]"), ci, c, ls, topo);
+        }
+        if c.kind == ComponentKind::Wing
+            && c.elements
+                .iter()
+                .any(|e| e.section.thin_walled_box.is_none())
+        {
+            self.warning(
+                format!("{base}.elements"),
+                "no_thin_walled_box",
+                "a thin-walled box on every wing element for stiffness deltas",
+                "elements without one: an equivalent box will be fitted to (EA, EI1, EI2)".into(),
+            );
+        }
+    }
+
+    /// One beam: its end nodes, section, a non-zero length and an orientation vector off its
+    /// axis; entered in the topology when its geometry is sound.
+    fn element(
+        &mut self,
+        ci: usize,
+        ei: usize,
+        c: &Component,
+        ids: &BTreeMap<&str, usize>,
+        topo: &mut Topology,
+        extent: f64,
+    ) {
+        let e = &c.elements[ei];
+        let path = format!("$.components[{ci}].elements[{ei}]");
+        let start = topo.component_node_start[ci];
+        let mut ends = [None, None];
+        for (k, nid) in e.nodes.iter().enumerate() {
+            match ids.get(nid.as_str()) {
+                Some(&ni) => ends[k] = Some(start + ni),
+                None => self.error(
+                    format!("{path}.nodes[{k}]"),
+                    "missing_node",
+                    &format!("a node id of component \"{}\"", c.name),
+                    format!("\"{nid}\""),
+                ),
+            }
+        }
+        self.section(&format!("{path}.section"), &e.section);
+        let orientation_ok = self.finite_vec(format!("{path}.orientation"), &e.orientation);
+        let (Some(a), Some(b)) = (ends[0], ends[1]) else {
+            return;
+        };
+        let axis = topo.nodes[b].position - topo.nodes[a].position;
+        let length = axis.norm();
+        if !length.is_finite() {
+            return; // positions already reported
+        }
+        if length <= ZERO_LENGTH_FRACTION * extent {
+            self.error(
+                format!("{path}.nodes"),
+                "zero_length_element",
+                "two nodes at distinct positions",
+                format!("length {length:e} m"),
+            );
+            return;
+        }
+        if orientation_ok {
+            let raw = Vector3::from(e.orientation);
+            let scale = raw.amax();
+            let v = if scale > 0.0 { raw / scale } else { raw };
+            let vn = v.norm();
+            if vn == 0.0 {
+                self.error(
+                    format!("{path}.orientation"),
+                    "zero_orientation",
+                    "a non-zero orientation vector",
+                    fmt_vec(&e.orientation),
+                );
+            } else if axis.cross(&v).norm() / (length * vn) < PARALLEL_SINE {
+                self.error(
+                    format!("{path}.orientation"),
+                    "orientation_parallel",
+                    "an orientation vector not parallel to the element axis",
+                    format!("{} along the element", fmt_vec(&e.orientation)),
+                );
+            }
+        }
+        if e.section.cg_offset != 0.0 {
+            let x = axis / length;
+            if (1.0 - x.x * x.x).max(0.0).sqrt() < PARALLEL_SINE {
+                self.error(
+                    format!("{path}.section.cg_offset"),
+                    "no_chordwise_direction",
+                    "0 for an element along the x axis (the chordwise direction is undefined)",
+                    e.section.cg_offset.to_string(),
+                );
+            }
+        }
+        topo.elements.push(ElementEntry {
+            component: ci,
+            local: ei,
+            nodes: [a, b],
+        });
+    }
+
+    /// Each lumped mass: a unique id, a positive mass, a finite offset, a sound inertia tensor
+    /// and a node of the component.
+    fn lumped_masses(
+        &mut self,
+        base: &str,
+        ci: usize,
+        c: &Component,
+        ids: &BTreeMap<&str, usize>,
+        topo: &mut Topology,
+    ) {
+        let start = topo.component_node_start[ci];
         let mut mass_ids = BTreeSet::new();
         for (mi, lm) in c.masses.iter().enumerate() {
             let path = format!("{base}.masses[{mi}]");
@@ -496,21 +450,6 @@ impl Validator {
                     format!("\"{}\"", lm.node),
                 ),
             }
-        }
-        for (si, ls) in c.lifting_surfaces.iter().enumerate() {
-            self.lifting_surface(&format!("{base}.lifting_surfaces[{si}]"), ci, c, ls, topo);
-        }
-        if c.kind == ComponentKind::Wing
-            && c.elements
-                .iter()
-                .any(|e| e.section.thin_walled_box.is_none())
-        {
-            self.warning(
-                format!("{base}.elements"),
-                "no_thin_walled_box",
-                "a thin-walled box on every wing element for stiffness deltas",
-                "elements without one: an equivalent box will be fitted to (EA, EI1, EI2)".into(),
-            );
         }
     }
 }

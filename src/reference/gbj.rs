@@ -461,6 +461,7 @@ fn station(name: &str, component: &str, element: usize) -> MonitoringStation {
         component: component.into(),
         element: format!("e{element:03}"),
         end: ElementEnd::A,
+        axes: None,
     }
 }
 

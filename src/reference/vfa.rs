@@ -261,6 +261,7 @@ pub fn vfa(elements_per_4m: usize) -> StickModel {
         component: component.into(),
         element: format!("e{element:03}"),
         end: ElementEnd::A,
+        axes: None,
     };
     let monitoring_stations = vec![
         station("wing_root_right", "wing_right", 0),

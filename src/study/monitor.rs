@@ -1,7 +1,8 @@
 //! What a study monitors (issue 16, deliverable 2): one or several quantities — a section load
-//! at a monitoring station (bending, in-plane bending, torsion, shear) or the deflection of a
-//! lifting-surface tip — each with its own sensitivities, errors, verdicts and ranking. Without
-//! `monitor` a study monitors the out-of-plane bending moment at the wing root, as before.
+//! at a monitoring station (bending, in-plane bending, torsion, shear; Fx … Mz in a station's
+//! own axes) or the deflection of a lifting-surface tip — each with its own sensitivities,
+//! errors, verdicts and ranking. Without `monitor` a study monitors the out-of-plane bending
+//! moment at the wing root, as before.
 //! Sign conventions and axes are those of the analysis results ([`crate::analysis::Quantity`]).
 
 use schemars::JsonSchema;
@@ -176,6 +177,23 @@ pub fn resolve_monitors(
                 "monitoring stations",
                 &stations,
             ));
+        }
+        if let Some(station) = &s.station
+            && s.quantity.in_station_axes()
+            && model
+                .monitoring_stations
+                .iter()
+                .any(|m| &m.name == station && m.axes.is_none())
+        {
+            issues.push(ValidationIssue {
+                path: format!("$.monitor[{i}].quantity"),
+                code: "invalid_value",
+                expected: format!(
+                    "a load in the element axes (bending_moment, in_plane_moment, torsion, \
+                     shear): station \"{station}\" has no axes of its own"
+                ),
+                found: format!("\"{}\"", s.quantity.name()),
+            });
         }
         if let Some(name) = &s.tip
             && !tip_names.contains(name)

@@ -1,14 +1,16 @@
 //! Monitoring stations as MONPNT1 at the station's node with an AECOMP of SET1 grids: the grids
 //! on the station's side of the cut (its end node and everything joined to it by beams and
 //! connections without crossing the element), whose integrated loads about that node are the
-//! section loads at that end of the element (QRG, MONPNT1, AECOMP, SET1).
+//! section loads at that end of the element (QRG, MONPNT1, AECOMP, SET1); a station's own axes
+//! as a CORD2R named by the MONPNT1's CD.
 
 use std::collections::{BTreeMap, BTreeSet, VecDeque};
 
-use super::bulk_writer::{Entry, Value, is_name};
+use super::bulk_writer::{Entry, Value, as_written, is_name};
+use super::coord::Frame;
 use super::export_ids::{ExportError, Ids, comment, unsupported};
 use super::mapping::ComponentMap;
-use crate::model::ValidatedModel;
+use crate::model::{StationAxes, ValidatedModel};
 
 /// Runs of consecutive grid IDs at least this long are written as `THRU`.
 const THRU_RUN: usize = 3;
@@ -38,6 +40,14 @@ pub(crate) fn write(
     }
     let mut names: BTreeSet<String> = BTreeSet::new();
     let mut sid = 0;
+    // Coordinate systems after the control-surface hinges' (CIDs 1 … n, one per surface).
+    let mut cid = v
+        .model()
+        .components
+        .iter()
+        .flat_map(|c| &c.lifting_surfaces)
+        .filter(|s| s.control_surface.is_some())
+        .count() as i64;
     for (k, st) in topo.stations.iter().enumerate() {
         let path = format!("$.monitoring_stations[{k}]");
         let e = topo.elements[st.element];
@@ -78,6 +88,11 @@ pub(crate) fn write(
             p.y.into(),
             p.z.into(),
         ]);
+        if let Some(axes) = &v.model().monitoring_stations[k].axes {
+            cid += 1;
+            cards.push(station_frame(cid, axes));
+            f.push(Value::Int(cid));
+        }
         cards.push(Entry::new("MONPNT1", f));
         let sets = sets(&grids, &mut sid);
         let mut f = vec![Value::Text(name), Value::Text("SET1".into())];
@@ -86,6 +101,27 @@ pub(crate) fn write(
         cards.extend(sets);
     }
     Ok(())
+}
+
+/// The CORD2R of a station's axes (MONPNT1 CD): origin at the basic origin, B on its z axis, C
+/// on its x axis, written as the values that read back to axes that write the same values
+/// again (so that deck → model → deck is the same text).
+fn station_frame(cid: i64, axes: &StationAxes) -> Entry {
+    let mut z = axes.z.map(as_written);
+    let mut x = axes.x.map(as_written);
+    for _ in 0..8 {
+        let Some(read) = Frame::from_points([0.0; 3], z, x) else {
+            break;
+        };
+        let (z_again, x_again) = (read.axes[2].map(as_written), read.axes[0].map(as_written));
+        if (z_again, x_again) == (z, x) {
+            break;
+        }
+        (z, x) = (z_again, x_again);
+    }
+    let mut f: Vec<Value> = vec![Value::Int(cid), Value::Blank];
+    f.extend([0.0; 3].into_iter().chain(z).chain(x).map(Value::Real));
+    Entry::new("CORD2R", f)
 }
 
 /// The nodes joined to `start` without crossing element `cut`.

@@ -10,7 +10,7 @@ use super::coord::{dot, sub};
 use super::deck::BulkDeck;
 use super::error::{NastranError, Warning};
 use super::model::StructuralModel;
-use crate::model::{ElementEnd, MonitoringStation};
+use crate::model::{ElementEnd, MonitoringStation, StationAxes};
 
 /// A CBAR as the stations see it: component index, element id in the stick model and end
 /// grids.
@@ -66,8 +66,6 @@ pub(crate) fn stations(
         aecomp_used: BTreeSet::new(),
         set1_used: BTreeSet::new(),
     };
-    let mut output_axes = Vec::new();
-    let mut first_axes = None;
     for card in deck.cards_named("MONPNT1") {
         let name = card.span(1).map(|s| s.raw.clone()).unwrap_or_default();
         card.string(1)?;
@@ -87,10 +85,22 @@ pub(crate) fn stations(
             )
         })?;
         let point = frame.point_to_basic(local);
-        if cd != 0 {
-            output_axes.push(name.clone());
-            first_axes.get_or_insert(card.origin.clone());
-        }
+        let station_axes = match cd {
+            0 => None,
+            _ => {
+                let f = model.frame(cd).ok_or_else(|| {
+                    card.field_error(
+                        15,
+                        format!("a rectangular coordinate system (no CORD1R/CORD2R {cd})"),
+                    )
+                })?;
+                Some(StationAxes {
+                    x: f.axes[0],
+                    y: f.axes[1],
+                    z: f.axes[2],
+                })
+            }
+        };
         if axes.to_string() != "123456" {
             warnings.push(Warning {
                 at: card.origin.clone(),
@@ -172,17 +182,7 @@ pub(crate) fn stations(
             } else {
                 ElementEnd::B
             },
-        });
-    }
-    if let (Some(at), Some(first)) = (first_axes, output_axes.first()) {
-        warnings.push(Warning {
-            at,
-            card: format!("MONPNT1 {first}"),
-            message: format!(
-                "{} station(s) give output axes CD ≠ 0; the stick model's monitoring stations \
-                 have no axes of their own, so these are not imported",
-                output_axes.len()
-            ),
+            axes: station_axes,
         });
     }
     Ok(out)
