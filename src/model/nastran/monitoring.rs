@@ -4,6 +4,7 @@
 use std::collections::{BTreeMap, BTreeSet};
 
 use super::aero_cards::id_list;
+use super::card::Card;
 use super::cards::{Components, int_at_least};
 use super::components::IdItem;
 use super::coord::{dot, sub};
@@ -36,26 +37,8 @@ pub(crate) fn stations(
     beams: &[Beam],
     warnings: &mut Vec<Warning>,
 ) -> Result<Stations, NastranError> {
-    let mut aecomp: BTreeMap<String, (String, Vec<i64>)> = BTreeMap::new();
-    for card in deck.cards_named("AECOMP") {
-        let name = card.string(1)?.to_string();
-        let kind = card.string(2)?.to_string();
-        let ids = (3..card.fields().len())
-            .filter(|p| !card.field(*p).is_blank())
-            .map(|p| card.int(p))
-            .collect::<Result<Vec<i64>, _>>()?;
-        aecomp.insert(name, (kind, ids));
-    }
-    let mut sets: BTreeMap<i64, Vec<IdItem>> = BTreeMap::new();
-    for card in deck.cards_named("SET1") {
-        let sid = super::cards::id(card, 1, "a set ID")?;
-        let start = if matches!(card.field(2), super::field::Field::Text(t) if t == "SKIN") {
-            3
-        } else {
-            2
-        };
-        sets.insert(sid, id_list(card, start)?);
-    }
+    let aecomp = aecomps(deck)?;
+    let sets = set1s(deck)?;
     let position = |g: i64| model.grid_position(g).unwrap_or_default();
     let distance = |g: i64, p: [f64; 3]| {
         let d = sub(position(g), p);
@@ -71,36 +54,8 @@ pub(crate) fn stations(
         card.string(1)?;
         let axes = Components::from_field(card, 9)?;
         let comp = card.string(10)?.to_string();
-        let cp = int_at_least(card, 11, 0, 0, "a coordinate system ID")?;
-        let local = [
-            card.real_or(12, 0.0)?,
-            card.real_or(13, 0.0)?,
-            card.real_or(14, 0.0)?,
-        ];
-        let cd = int_at_least(card, 15, 0, 0, "a coordinate system ID")?;
-        let frame = model.frame(cp).ok_or_else(|| {
-            card.field_error(
-                11,
-                format!("a rectangular coordinate system (no CORD1R/CORD2R {cp})"),
-            )
-        })?;
-        let point = frame.point_to_basic(local);
-        let station_axes = match cd {
-            0 => None,
-            _ => {
-                let f = model.frame(cd).ok_or_else(|| {
-                    card.field_error(
-                        15,
-                        format!("a rectangular coordinate system (no CORD1R/CORD2R {cd})"),
-                    )
-                })?;
-                Some(StationAxes {
-                    x: f.axes[0],
-                    y: f.axes[1],
-                    z: f.axes[2],
-                })
-            }
-        };
+        let (point, cd) = point_and_cd(card, model)?;
+        let station_axes = output_axes(card, model, cd)?;
         if axes.to_string() != "123456" {
             warnings.push(Warning {
                 at: card.origin.clone(),
@@ -108,29 +63,7 @@ pub(crate) fn stations(
                 message: format!("AXES = {axes}: the station recovers all six load components"),
             });
         }
-        let grids: Option<BTreeSet<i64>> = match aecomp.get(&comp) {
-            Some((kind, ids)) if kind == "SET1" => {
-                out.aecomp_used.insert(comp.clone());
-                let mut g = BTreeSet::new();
-                for sid in ids {
-                    let items = sets.get(sid).ok_or_else(|| {
-                        card.card_error(format!(
-                            "AECOMP {comp} lists SET1 {sid}, which the deck does not hold"
-                        ))
-                    })?;
-                    out.set1_used.insert(*sid);
-                    for b in beams {
-                        g.extend(
-                            b.ends
-                                .iter()
-                                .filter(|e| items.iter().any(|i| i.contains(**e))),
-                        );
-                    }
-                }
-                Some(g)
-            }
-            _ => None,
-        };
+        let grids = cut_grids(card, &comp, &aecomp, &sets, beams, &mut out)?;
         let nearest = |filter: &dyn Fn(&Beam, usize) -> bool| {
             beams
                 .iter()
@@ -186,4 +119,109 @@ pub(crate) fn stations(
         });
     }
     Ok(out)
+}
+
+/// AECOMP name → its type and its list's IDs.
+fn aecomps(deck: &BulkDeck) -> Result<BTreeMap<String, (String, Vec<i64>)>, NastranError> {
+    let mut aecomp: BTreeMap<String, (String, Vec<i64>)> = BTreeMap::new();
+    for card in deck.cards_named("AECOMP") {
+        let name = card.string(1)?.to_string();
+        let kind = card.string(2)?.to_string();
+        let ids = (3..card.fields().len())
+            .filter(|p| !card.field(*p).is_blank())
+            .map(|p| card.int(p))
+            .collect::<Result<Vec<i64>, _>>()?;
+        aecomp.insert(name, (kind, ids));
+    }
+    Ok(aecomp)
+}
+
+/// SET1 ID → its grid IDs and ranges (after SKIN, if given).
+fn set1s(deck: &BulkDeck) -> Result<BTreeMap<i64, Vec<IdItem>>, NastranError> {
+    let mut sets: BTreeMap<i64, Vec<IdItem>> = BTreeMap::new();
+    for card in deck.cards_named("SET1") {
+        let sid = super::cards::id(card, 1, "a set ID")?;
+        let start = if matches!(card.field(2), super::field::Field::Text(t) if t == "SKIN") {
+            3
+        } else {
+            2
+        };
+        sets.insert(sid, id_list(card, start)?);
+    }
+    Ok(sets)
+}
+
+/// MONPNT1's point in basic (X1–X3 in CP) and its CD.
+fn point_and_cd(card: &Card, model: &StructuralModel) -> Result<([f64; 3], i64), NastranError> {
+    let cp = int_at_least(card, 11, 0, 0, "a coordinate system ID")?;
+    let local = [
+        card.real_or(12, 0.0)?,
+        card.real_or(13, 0.0)?,
+        card.real_or(14, 0.0)?,
+    ];
+    let cd = int_at_least(card, 15, 0, 0, "a coordinate system ID")?;
+    let frame = model.frame(cp).ok_or_else(|| {
+        card.field_error(
+            11,
+            format!("a rectangular coordinate system (no CORD1R/CORD2R {cp})"),
+        )
+    })?;
+    Ok((frame.point_to_basic(local), cd))
+}
+
+/// The station's own axes from MONPNT1's CD (0: none), in basic.
+fn output_axes(
+    card: &Card,
+    model: &StructuralModel,
+    cd: i64,
+) -> Result<Option<StationAxes>, NastranError> {
+    if cd == 0 {
+        return Ok(None);
+    }
+    let f = model.frame(cd).ok_or_else(|| {
+        card.field_error(
+            15,
+            format!("a rectangular coordinate system (no CORD1R/CORD2R {cd})"),
+        )
+    })?;
+    Ok(Some(StationAxes {
+        x: f.axes[0],
+        y: f.axes[1],
+        z: f.axes[2],
+    }))
+}
+
+/// The beam-end grids in the SET1s of AECOMP `comp` (None if it is no AECOMP of type SET1);
+/// the AECOMP and SET1s are marked used.
+fn cut_grids(
+    card: &Card,
+    comp: &str,
+    aecomp: &BTreeMap<String, (String, Vec<i64>)>,
+    sets: &BTreeMap<i64, Vec<IdItem>>,
+    beams: &[Beam],
+    out: &mut Stations,
+) -> Result<Option<BTreeSet<i64>>, NastranError> {
+    Ok(match aecomp.get(comp) {
+        Some((kind, ids)) if kind == "SET1" => {
+            out.aecomp_used.insert(comp.to_string());
+            let mut g = BTreeSet::new();
+            for sid in ids {
+                let items = sets.get(sid).ok_or_else(|| {
+                    card.card_error(format!(
+                        "AECOMP {comp} lists SET1 {sid}, which the deck does not hold"
+                    ))
+                })?;
+                out.set1_used.insert(*sid);
+                for b in beams {
+                    g.extend(
+                        b.ends
+                            .iter()
+                            .filter(|e| items.iter().any(|i| i.contains(**e))),
+                    );
+                }
+            }
+            Some(g)
+        }
+        _ => None,
+    })
 }

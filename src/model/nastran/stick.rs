@@ -7,10 +7,10 @@ pub use super::import_error::ImportError;
 use std::collections::{BTreeMap, BTreeSet};
 
 use super::aero::lifting_surfaces;
-use super::aero_cards::read_aero;
-use super::bar_ends::{bar_ends, orientation};
+use super::aero_cards::{AeroCards, read_aero};
+use super::bar_ends::{BarEnds, bar_ends, orientation};
 pub use super::components::ComponentMap;
-use super::components::plan;
+use super::components::{Planned, plan};
 use super::deck::BulkDeck;
 use super::error::{NastranError, Warning};
 use super::mapped_surfaces::mapped_surfaces;
@@ -96,17 +96,7 @@ pub fn import_stick_model(
     let mut warnings = card_policy(deck)?;
     let model = StructuralModel::from_deck(deck)?;
     warnings.extend(model.warnings.iter().cloned());
-    for g in model.grids.values() {
-        if g.seid != 0 || g.cd < 0 {
-            return Err(NastranError::Card {
-                at: g.origin.clone(),
-                card: format!("GRID {}", g.id),
-                message: "superelements and fluid grids (SEID ≠ 0, CD = −1) are not imported"
-                    .into(),
-            }
-            .into());
-        }
-    }
+    structural_grids(&model)?;
     let clamps = clamped(deck, &model)?;
     let links = rigid_links(deck, &model)?;
     let mut nodes: BTreeSet<i64> = clamps.clone();
@@ -121,79 +111,14 @@ pub fn import_stick_model(
         owner.extend(p.grids.iter().map(|g| (*g, ci)));
     }
     let names = Names::new(map, &planned, &model)?;
-    let mut components: Vec<Component> = planned
-        .iter()
-        .enumerate()
-        .map(|(ci, p)| Component {
-            name: p.name.clone(),
-            kind: p.kind,
-            nodes: p
-                .grids
-                .iter()
-                .map(|g| Node {
-                    id: names.node(ci, *g),
-                    position: model.grid_position(*g).unwrap_or_default(),
-                })
-                .collect(),
-            elements: Vec::new(),
-            masses: Vec::new(),
-            lifting_surfaces: Vec::new(),
-        })
-        .collect();
-    let mut beams = Vec::new();
-    let mut offset_links = Vec::new();
-    for bar in model.cbar.values() {
-        let (a, b) = (owner[&bar.ga], owner[&bar.gb]);
-        if a != b {
-            return Err(NastranError::Card {
-                at: bar.origin.clone(),
-                card: format!("{} {}", bar.card, bar.eid),
-                message: format!(
-                    "it joins GRID {} of component \"{}\" and GRID {} of \"{}\"; a beam lies in \
-                     one component (components meet at RBE2s)",
-                    bar.ga, planned[a].name, bar.gb, planned[b].name
-                ),
-            }
-            .into());
-        }
-        let extras = map.and_then(|m| m.sections.get(&bar.pid));
-        let id = names.element(a, bar.eid);
-        let ends = bar_ends(bar, &model, deck)?;
-        let mut nodes = [names.node(a, bar.ga), names.node(a, bar.gb)];
-        for (k, grid_node) in nodes.iter_mut().enumerate() {
-            if ends.offsets[k].is_some() {
-                let end = format!("{grid_node}@{id}");
-                components[a].nodes.push(Node {
-                    id: end.clone(),
-                    position: ends.end(k),
-                });
-                offset_links.push(Connection {
-                    name: format!("{id}_offset_{}", ["a", "b"][k]),
-                    kind: ConnectionKind::Rigid,
-                    master: NodeRef {
-                        component: planned[a].name.clone(),
-                        node: grid_node.clone(),
-                    },
-                    slave: NodeRef {
-                        component: planned[a].name.clone(),
-                        node: end.clone(),
-                    },
-                });
-                *grid_node = end;
-            }
-        }
-        components[a].elements.push(BeamElement {
-            id: id.clone(),
-            nodes,
-            orientation: orientation(bar, &ends, &model, deck)?,
-            section: section(bar, &model, deck, extras, &mut warnings)?,
-        });
-        beams.push(Beam {
-            component: a,
-            id,
-            ends: [bar.ga, bar.gb],
-        });
-    }
+    let mut components = component_nodes(&planned, &names, &model);
+    let owners = Owners {
+        planned: &planned,
+        owner: &owner,
+        names: &names,
+    };
+    let (beams, offset_links) =
+        place_beams(deck, &model, map, &owners, &mut components, &mut warnings)?;
     for m in model.conm2.values() {
         let ci = owner[&m.g];
         if let Some(mut lm) = lumped_mass(m, &model, &mut warnings)? {
@@ -218,8 +143,197 @@ pub fn import_stick_model(
         .collect();
     let cards = read_aero(deck, &model)?;
     let component_names: Vec<String> = planned.iter().map(|p| p.name.clone()).collect();
+    attach_surfaces(
+        &cards,
+        &model,
+        map,
+        &planned,
+        &beams,
+        &mut components,
+        &mut warnings,
+    )?;
+    let mut found = stations(deck, &model, &component_names, &beams, &mut warnings)?;
+    names.station_names(&mut found.stations)?;
+    unused_sets(deck, &found, &mut warnings);
+    let boundary = if clamps.is_empty() {
+        Boundary::Free
+    } else {
+        Boundary::Clamped {
+            nodes: clamps.iter().map(|g| node_ref(*g)).collect(),
+        }
+    };
+    Ok(Imported {
+        model: StickModel {
+            schema: STICK_MODEL_SCHEMA.into(),
+            name: options
+                .name
+                .clone()
+                .or_else(|| map.and_then(|m| m.name.clone()))
+                .unwrap_or_else(|| "Nastran import".into()),
+            description: map.and_then(|m| m.description.clone()),
+            units: UnitSystem::Si,
+            components,
+            connections,
+            boundary,
+            monitoring_stations: found.stations,
+        },
+        warnings,
+    })
+}
+
+/// One component per planned one, holding the nodes of its grids (elements, masses and
+/// surfaces come later).
+fn component_nodes(planned: &[Planned], names: &Names, model: &StructuralModel) -> Vec<Component> {
+    planned
+        .iter()
+        .enumerate()
+        .map(|(ci, p)| Component {
+            name: p.name.clone(),
+            kind: p.kind,
+            nodes: p
+                .grids
+                .iter()
+                .map(|g| Node {
+                    id: names.node(ci, *g),
+                    position: model.grid_position(*g).unwrap_or_default(),
+                })
+                .collect(),
+            elements: Vec::new(),
+            masses: Vec::new(),
+            lifting_surfaces: Vec::new(),
+        })
+        .collect()
+}
+
+/// Which component owns each grid, and the names of the stick model's items.
+struct Owners<'a> {
+    planned: &'a [Planned],
+    owner: &'a BTreeMap<i64, usize>,
+    names: &'a Names<'a>,
+}
+
+/// Every CBAR/CBEAM as a beam of the component owning both its grids (offset ends as nodes
+/// with rigid links); the beams as the stations see them and the offset links.
+fn place_beams(
+    deck: &BulkDeck,
+    model: &StructuralModel,
+    map: Option<&ComponentMap>,
+    own: &Owners,
+    components: &mut [Component],
+    warnings: &mut Vec<Warning>,
+) -> Result<(Vec<Beam>, Vec<Connection>), ImportError> {
+    let mut beams = Vec::new();
+    let mut offset_links = Vec::new();
+    for bar in model.cbar.values() {
+        let (a, b) = (own.owner[&bar.ga], own.owner[&bar.gb]);
+        if a != b {
+            return Err(NastranError::Card {
+                at: bar.origin.clone(),
+                card: format!("{} {}", bar.card, bar.eid),
+                message: format!(
+                    "it joins GRID {} of component \"{}\" and GRID {} of \"{}\"; a beam lies in \
+                     one component (components meet at RBE2s)",
+                    bar.ga, own.planned[a].name, bar.gb, own.planned[b].name
+                ),
+            }
+            .into());
+        }
+        let extras = map.and_then(|m| m.sections.get(&bar.pid));
+        let id = own.names.element(a, bar.eid);
+        let ends = bar_ends(bar, model, deck)?;
+        let nodes = offset_ends(
+            &ends,
+            &id,
+            [bar.ga, bar.gb],
+            own.names,
+            a,
+            &own.planned[a].name,
+            &mut components[a],
+            &mut offset_links,
+        );
+        components[a].elements.push(BeamElement {
+            id: id.clone(),
+            nodes,
+            orientation: orientation(bar, &ends, model, deck)?,
+            section: section(bar, model, deck, extras, warnings)?,
+        });
+        beams.push(Beam {
+            component: a,
+            id,
+            ends: [bar.ga, bar.gb],
+        });
+    }
+    Ok((beams, offset_links))
+}
+
+/// Refuses superelement and fluid grids (SEID ≠ 0, CD = −1).
+fn structural_grids(model: &StructuralModel) -> Result<(), ImportError> {
+    for g in model.grids.values() {
+        if g.seid != 0 || g.cd < 0 {
+            return Err(NastranError::Card {
+                at: g.origin.clone(),
+                card: format!("GRID {}", g.id),
+                message: "superelements and fluid grids (SEID ≠ 0, CD = −1) are not imported"
+                    .into(),
+            }
+            .into());
+        }
+    }
+    Ok(())
+}
+
+/// The end nodes of a beam of component `a`: its grids' nodes, or for an offset end a new node
+/// `<node>@<element>` at the offset, rigidly linked to the grid's (`<element>_offset_a`/`_b`).
+#[allow(clippy::too_many_arguments)]
+fn offset_ends(
+    ends: &BarEnds,
+    id: &str,
+    [ga, gb]: [i64; 2],
+    names: &Names,
+    a: usize,
+    component: &str,
+    owner: &mut Component,
+    offset_links: &mut Vec<Connection>,
+) -> [String; 2] {
+    let mut nodes = [names.node(a, ga), names.node(a, gb)];
+    for (k, grid_node) in nodes.iter_mut().enumerate() {
+        if ends.offsets[k].is_some() {
+            let end = format!("{grid_node}@{id}");
+            owner.nodes.push(Node {
+                id: end.clone(),
+                position: ends.end(k),
+            });
+            offset_links.push(Connection {
+                name: format!("{id}_offset_{}", ["a", "b"][k]),
+                kind: ConnectionKind::Rigid,
+                master: NodeRef {
+                    component: component.to_string(),
+                    node: grid_node.clone(),
+                },
+                slave: NodeRef {
+                    component: component.to_string(),
+                    node: end.clone(),
+                },
+            });
+            *grid_node = end;
+        }
+    }
+    nodes
+}
+
+/// The lifting surfaces of every component: as the mapping places them, else on the beams the
+/// CAERO1 panels lie along.
+fn attach_surfaces(
+    cards: &AeroCards,
+    model: &StructuralModel,
+    map: Option<&ComponentMap>,
+    planned: &[Planned],
+    beams: &[Beam],
+    components: &mut [Component],
+    warnings: &mut Vec<Warning>,
+) -> Result<(), ImportError> {
     if let Some(m) = map.filter(|m| m.maps_surfaces()) {
-        let surfaces = mapped_surfaces(&cards, &model, m, &mut warnings)?;
+        let surfaces = mapped_surfaces(cards, model, m, warnings)?;
         for (c, list) in components.iter_mut().zip(surfaces) {
             c.lifting_surfaces = list;
         }
@@ -248,38 +362,12 @@ pub fn import_stick_model(
             .collect();
         let empty = BTreeMap::new();
         let controls = map.map_or(&empty, |m| &m.controls);
-        let surfaces = lifting_surfaces(&cards, &model, &carriers, controls, &mut warnings)?;
+        let surfaces = lifting_surfaces(cards, model, &carriers, controls, warnings)?;
         for (c, list) in components.iter_mut().zip(surfaces) {
             c.lifting_surfaces = list;
         }
     }
-    let mut found = stations(deck, &model, &component_names, &beams, &mut warnings)?;
-    names.station_names(&mut found.stations)?;
-    unused_sets(deck, &found, &mut warnings);
-    let boundary = if clamps.is_empty() {
-        Boundary::Free
-    } else {
-        Boundary::Clamped {
-            nodes: clamps.iter().map(|g| node_ref(*g)).collect(),
-        }
-    };
-    Ok(Imported {
-        model: StickModel {
-            schema: STICK_MODEL_SCHEMA.into(),
-            name: options
-                .name
-                .clone()
-                .or_else(|| map.and_then(|m| m.name.clone()))
-                .unwrap_or_else(|| "Nastran import".into()),
-            description: map.and_then(|m| m.description.clone()),
-            units: UnitSystem::Si,
-            components,
-            connections,
-            boundary,
-            monitoring_stations: found.stations,
-        },
-        warnings,
-    })
+    Ok(())
 }
 
 /// Refuses cards the conversion cannot convert; one warning per card name knowingly unused.

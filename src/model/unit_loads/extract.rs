@@ -16,7 +16,7 @@ use super::load_path::LoadGraph;
 use super::nodes::{Label, NodeTable};
 use super::reading::Reading;
 use super::{LoadComponent, SegmentIssue, UnitLoadCases, UnitLoadError};
-use crate::model::{Boundary, NodeRef, Section, StickModel};
+use crate::model::{Boundary, Component, NodeRef, Section, StickModel};
 
 /// What to extract.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -229,71 +229,14 @@ pub fn extract_stick(
     options: &ExtractOptions,
 ) -> Result<Extraction, UnitLoadError> {
     let nodes = NodeTable::new(model)?;
-    let support_refs: Vec<NodeRef> = if options.support.is_empty() {
-        match &model.boundary {
-            Boundary::Clamped { nodes } => nodes.clone(),
-            Boundary::Free => Vec::new(),
-        }
-    } else {
-        options.support.clone()
-    };
-    if support_refs.is_empty() {
-        return Err(UnitLoadError::Model(
-            "the stick model is free: name the node(s) the unit-load runs were clamped at \
-             (--support COMPONENT/NODE)"
-                .into(),
-        ));
-    }
-    let mut supports = BTreeSet::new();
-    for r in &support_refs {
-        let n = nodes.resolve_ref(r).ok_or_else(|| {
-            UnitLoadError::Model(format!(
-                "support node {}/{} is not a node of the stick model",
-                r.component, r.node
-            ))
-        })?;
-        supports.insert(n);
-    }
-    for name in &options.components {
-        if !model.components.iter().any(|c| c.name == *name) {
-            let all: Vec<&str> = model.components.iter().map(|c| c.name.as_str()).collect();
-            return Err(UnitLoadError::Model(format!(
-                "component {name} is not in the stick model (it has {})",
-                all.join(", ")
-            )));
-        }
-    }
+    let supports = support_nodes(model, options, &nodes)?;
+    check_components(model, options)?;
     let index = index_cases(cases, &nodes)?;
 
-    // Every beam and rigid link is an edge; elements are numbered first, in model order.
-    let mut edges: Vec<[usize; 2]> = Vec::new();
-    let mut element_edge: Vec<Vec<Option<usize>>> = Vec::new();
-    for (ci, c) in model.components.iter().enumerate() {
-        let mut row = Vec::with_capacity(c.elements.len());
-        for e in &c.elements {
-            let ends = (nodes.node(ci, &e.nodes[0]), nodes.node(ci, &e.nodes[1]));
-            row.push(match ends {
-                (Some(a), Some(b)) if a != b => {
-                    edges.push([a, b]);
-                    Some(edges.len() - 1)
-                }
-                _ => None,
-            });
-        }
-        element_edge.push(row);
-    }
-    for c in &model.connections {
-        if let (Some(m), Some(s)) = (nodes.resolve_ref(&c.master), nodes.resolve_ref(&c.slave)) {
-            edges.push([m, s]);
-        }
-    }
+    let (edges, element_edge) = load_edges(model, &nodes);
     let graph = LoadGraph::new(nodes.len(), &edges);
 
-    let positions: Vec<Vector3<f64>> = model
-        .components
-        .iter()
-        .flat_map(|c| c.nodes.iter().map(|n| Vector3::from(n.position)))
-        .collect();
+    let positions = node_positions(model);
     let mut out = model.clone();
     let mut issues = Vec::new();
     let mut segments = Vec::new();
@@ -343,52 +286,9 @@ pub fn extract_stick(
             match data.segment([held, loaded], &rotation, length, options.shear) {
                 Ok((s, case_ids)) => {
                     used.extend(case_ids.values().cloned());
-                    let old = &e.section;
-                    let mut removed = Vec::new();
-                    if old.thin_walled_box.is_some() {
-                        removed.push("thin_walled_box".to_string());
-                    }
-                    if old.ga1.is_some() && s.ga1.is_none() {
-                        removed.push("ga1".to_string());
-                    }
-                    if old.ga2.is_some() && s.ga2.is_none() {
-                        removed.push("ga2".to_string());
-                    }
-                    let new = Section {
-                        ea: s.ea,
-                        gj: s.gj,
-                        ei1: s.ei1,
-                        ei2: s.ei2,
-                        ga1: s.ga1,
-                        ga2: s.ga2,
-                        thin_walled_box: None,
-                        ..old.clone()
-                    };
-                    segments.push(SegmentReport {
-                        component: c.name.clone(),
-                        element: e.id.clone(),
-                        support_side_node: nodes.name(held),
-                        loaded_node: nodes.name(loaded),
-                        length,
-                        cases: case_ids
-                            .into_iter()
-                            .map(|(k, i)| (k, cases.cases[i].id.clone()))
-                            .collect(),
-                        before: SectionStiffness::of(old),
-                        after: SectionStiffness::of(&new),
-                        resolution: SectionStiffness {
-                            ea: s.resolution[0],
-                            gj: s.resolution[1],
-                            ei1: s.resolution[2],
-                            ei2: s.resolution[3],
-                            ga1: s.ga1.map(|_| s.resolution[4]),
-                            ga2: s.ga2.map(|_| s.resolution[5]),
-                        },
-                        coupling: s.coupling,
-                        asymmetry: s.asymmetry,
-                        removed,
-                        warnings: s.warnings,
-                    });
+                    let ends = [nodes.name(held), nodes.name(loaded)];
+                    let (new, report) = replaced(c, ei, s, case_ids, cases, ends, length);
+                    segments.push(report);
                     out.components[ci].elements[ei].section = new;
                 }
                 Err(messages) => issues.extend(messages.into_iter().map(issue)),
@@ -419,6 +319,154 @@ pub fn extract_stick(
             notes: cases.notes.clone(),
         },
     })
+}
+
+/// Every node's position, component by component (the order of [`NodeTable`]).
+fn node_positions(model: &StickModel) -> Vec<Vector3<f64>> {
+    model
+        .components
+        .iter()
+        .flat_map(|c| c.nodes.iter().map(|n| Vector3::from(n.position)))
+        .collect()
+}
+
+/// The flat indices of the nodes the unit-load runs were clamped at: `options.support`, else
+/// the stick model's clamped nodes.
+fn support_nodes(
+    model: &StickModel,
+    options: &ExtractOptions,
+    nodes: &NodeTable,
+) -> Result<BTreeSet<usize>, UnitLoadError> {
+    let support_refs: Vec<NodeRef> = if options.support.is_empty() {
+        match &model.boundary {
+            Boundary::Clamped { nodes } => nodes.clone(),
+            Boundary::Free => Vec::new(),
+        }
+    } else {
+        options.support.clone()
+    };
+    if support_refs.is_empty() {
+        return Err(UnitLoadError::Model(
+            "the stick model is free: name the node(s) the unit-load runs were clamped at \
+             (--support COMPONENT/NODE)"
+                .into(),
+        ));
+    }
+    let mut supports = BTreeSet::new();
+    for r in &support_refs {
+        let n = nodes.resolve_ref(r).ok_or_else(|| {
+            UnitLoadError::Model(format!(
+                "support node {}/{} is not a node of the stick model",
+                r.component, r.node
+            ))
+        })?;
+        supports.insert(n);
+    }
+    Ok(supports)
+}
+
+/// Every component `options` names is one of the model's.
+fn check_components(model: &StickModel, options: &ExtractOptions) -> Result<(), UnitLoadError> {
+    for name in &options.components {
+        if !model.components.iter().any(|c| c.name == *name) {
+            let all: Vec<&str> = model.components.iter().map(|c| c.name.as_str()).collect();
+            return Err(UnitLoadError::Model(format!(
+                "component {name} is not in the stick model (it has {})",
+                all.join(", ")
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// The load graph's edges: every beam (numbered first, in model order; its edge per component
+/// and element, None for an element without two distinct nodes) and every rigid link.
+fn load_edges(model: &StickModel, nodes: &NodeTable) -> (Vec<[usize; 2]>, Vec<Vec<Option<usize>>>) {
+    let mut edges: Vec<[usize; 2]> = Vec::new();
+    let mut element_edge: Vec<Vec<Option<usize>>> = Vec::new();
+    for (ci, c) in model.components.iter().enumerate() {
+        let mut row = Vec::with_capacity(c.elements.len());
+        for e in &c.elements {
+            let ends = (nodes.node(ci, &e.nodes[0]), nodes.node(ci, &e.nodes[1]));
+            row.push(match ends {
+                (Some(a), Some(b)) if a != b => {
+                    edges.push([a, b]);
+                    Some(edges.len() - 1)
+                }
+                _ => None,
+            });
+        }
+        element_edge.push(row);
+    }
+    for c in &model.connections {
+        if let (Some(m), Some(s)) = (nodes.resolve_ref(&c.master), nodes.resolve_ref(&c.slave)) {
+            edges.push([m, s]);
+        }
+    }
+    (edges, element_edge)
+}
+
+/// The section of element `ei` of `c` with the stiffnesses extracted for it (shear
+/// stiffnesses only where extracted, the thin-walled box dropped), and its report; `ends`:
+/// the support-side and loaded node names.
+fn replaced(
+    c: &Component,
+    ei: usize,
+    s: ExtractedStiffness,
+    case_ids: BTreeMap<LoadComponent, usize>,
+    cases: &UnitLoadCases,
+    ends: [String; 2],
+    length: f64,
+) -> (Section, SegmentReport) {
+    let e = &c.elements[ei];
+    let [held, loaded] = ends;
+    let old = &e.section;
+    let mut removed = Vec::new();
+    if old.thin_walled_box.is_some() {
+        removed.push("thin_walled_box".to_string());
+    }
+    if old.ga1.is_some() && s.ga1.is_none() {
+        removed.push("ga1".to_string());
+    }
+    if old.ga2.is_some() && s.ga2.is_none() {
+        removed.push("ga2".to_string());
+    }
+    let new = Section {
+        ea: s.ea,
+        gj: s.gj,
+        ei1: s.ei1,
+        ei2: s.ei2,
+        ga1: s.ga1,
+        ga2: s.ga2,
+        thin_walled_box: None,
+        ..old.clone()
+    };
+    let report = SegmentReport {
+        component: c.name.clone(),
+        element: e.id.clone(),
+        support_side_node: held,
+        loaded_node: loaded,
+        length,
+        cases: case_ids
+            .into_iter()
+            .map(|(k, i)| (k, cases.cases[i].id.clone()))
+            .collect(),
+        before: SectionStiffness::of(old),
+        after: SectionStiffness::of(&new),
+        resolution: SectionStiffness {
+            ea: s.resolution[0],
+            gj: s.resolution[1],
+            ei1: s.resolution[2],
+            ei2: s.resolution[3],
+            ga1: s.ga1.map(|_| s.resolution[4]),
+            ga2: s.ga2.map(|_| s.resolution[5]),
+        },
+        coupling: s.coupling,
+        asymmetry: s.asymmetry,
+        removed,
+        warnings: s.warnings,
+    };
+    (new, report)
 }
 
 /// What one segment's extraction reads.
