@@ -671,6 +671,12 @@ components:
               in_plane_moment: { $ref: "#/components/schemas/LoadPeaks" }
               torsion: { $ref: "#/components/schemas/LoadPeaks" }
               shear: { $ref: "#/components/schemas/LoadPeaks" }
+              fx: { $ref: "#/components/schemas/LoadPeaks", description: "Only at a station with `axes`: force along its x axis [N]; fy, fz likewise" }
+              fy: { $ref: "#/components/schemas/LoadPeaks" }
+              fz: { $ref: "#/components/schemas/LoadPeaks" }
+              mx: { $ref: "#/components/schemas/LoadPeaks", description: "Only at a station with `axes`: moment about its x axis [N·m]; my, mz likewise" }
+              my: { $ref: "#/components/schemas/LoadPeaks" }
+              mz: { $ref: "#/components/schemas/LoadPeaks" }
         tips:
           type: array
           description: "Elastic tip deflection of every wing and tail tip (body frame, from the jig, positive up) [m]."
@@ -733,7 +739,7 @@ components:
       properties:
         station: { type: string }
         tip: { type: string }
-        quantity: { type: string, enum: [bending_moment, in_plane_moment, torsion, shear, tip_deflection] }
+        quantity: { type: string, enum: [bending_moment, in_plane_moment, torsion, shear, tip_deflection, fx, fy, fz, mx, my, mz] }
         unit: { type: string }
     RunDetail:
       allOf: [{ $ref: "#/components/schemas/Run" }]
