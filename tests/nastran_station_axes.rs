@@ -93,7 +93,7 @@ fn monpnt1_output_axes_through_nested_frames() {
     );
     let e = import(&unknown, None).err().expect("refused");
     assert!(
-        ["cantilever.bdf:10", "MONPNT1", "CORD2R 77"]
+        ["cantilever.bdf:11", "MONPNT1", "field 15", "CORD2R 77"]
             .iter()
             .all(|p| e.contains(p)),
         "{e}"
