@@ -254,8 +254,11 @@ fn dc3_round_trips_with_its_own_ids() {
 #[test]
 fn without_the_mapping_the_standard_cards_carry_the_structure() {
     // The DC-3's aero cards are left out: a reading without the mapping gives each panel to the
-    // nearest beam, and the root strips of its fin lie nearer the tailplane's beam.
-    let aero = ["CAERO1", "PAERO1", "AEFACT", "AESURF", "AELIST", "CORD2R"];
+    // nearest beam, and the root strips of its fin lie nearer the tailplane's beam. Its
+    // monitoring stations go too: the outboard ones name their own axes, a CORD2R.
+    let aero = [
+        "CAERO1", "PAERO1", "AEFACT", "AESURF", "AELIST", "CORD2R", "MONPNT1", "AECOMP", "SET1",
+    ];
     for (name, skip) in [("gbj", &[][..]), ("vfa", &[][..]), ("dc3", &aero[..])] {
         let model = example(name);
         let x = export_stick_model(&model).expect("exports");
