@@ -91,7 +91,9 @@ fn monpnt1_output_axes_through_nested_frames() {
     let unknown = cantilever(
         "MONPNT1 TIPM\n          123456TIPM           0      0.      4.      0.      77\n",
     );
-    let e = import(&unknown, None).err().expect("refused");
+    let Err(e) = import(&unknown, None) else {
+        panic!("CD 77 accepted")
+    };
     assert!(
         ["cantilever.bdf:11", "MONPNT1", "field 15", "CORD2R 77"]
             .iter()
