@@ -513,7 +513,8 @@ fn strip_block(
         ),
     ];
     for (i, (exponent, d_input, input0, state0, col)) in lag_rows.into_iter().enumerate() {
-        let r = (d_speed * ((input0 - state0) / b) + (d_input - unit(col)) * rate) * exponent;
+        let r = (d_speed * ((input0 - state0) / b) + (d_input - unit(col)) * rate)
+            * (exponent * s.lag_rate_scale);
         matrix.fixed_rows_mut::<1>(ROW_LAG + i).copy_from(&r);
     }
     matrix.fixed_rows_mut::<3>(ROW_FORCE).copy_from(&d_force);

@@ -2,7 +2,8 @@
 //!
 //! A one-way stack, each file importing only those above it:
 //!
-//! - leaves: the flow condition and kinematics ([`flow`]), the Wagner/Küssner indicial
+//! - leaves: the standard atmosphere and airspeeds ([`atmosphere`]), the Prandtl–Glauert
+//!   factors and Mach limit ([`compressibility`]), the flow condition and kinematics ([`flow`]), the Wagner/Küssner indicial
 //!   functions ([`indicial`]), node motions ([`node_motion`]), the 1-cos and CS-25.341(a) gusts
 //!   ([`gust`]), and the steady vortex lattice of the undeformed planform ([`vlm`]: 3D lift-slope
 //!   corrections, the wing's downwash gradient at the tail);
@@ -18,6 +19,8 @@
 //! ([`NodeMotion`]) and plain geometry, SI units throughout, no I/O.
 
 // Bottom to top: each file imports only files above it in this list.
+pub mod atmosphere;
+pub mod compressibility;
 pub mod downwash;
 pub mod flow;
 pub mod gust;
@@ -32,6 +35,8 @@ pub mod strips;
 pub mod unsteady;
 pub mod vlm;
 
+pub use atmosphere::{Airspeed, Airspeeds, Atmosphere, AtmosphereError};
+pub use compressibility::{CompressibilityError, MACH_LIMIT, PrandtlGlauert};
 pub use downwash::{TailDownwash, WingAngleHistory};
 pub use flow::{FlightCondition, Kinematics};
 pub use gust::{

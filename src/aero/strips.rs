@@ -174,6 +174,9 @@ pub struct AeroStrip {
     pub cm0: f64,
     /// 3D correction of the lift slope (1 unless set from a VLM solution).
     pub lift_slope_factor: f64,
+    /// Factor on the Wagner/Küssner lag rates: β² at Mach M (Beddoes's compressible time
+    /// scaling), 1 incompressible.
+    pub lag_rate_scale: f64,
     pub control: Option<StripControl>,
     pub attachment: Attachment,
 }
@@ -291,6 +294,7 @@ impl AeroStrips {
                         alpha_zero: mean(|s| s.airfoil.alpha_zero_deg).to_radians(),
                         cm0: mean(|s| s.airfoil.cm0),
                         lift_slope_factor: 1.0,
+                        lag_rate_scale: 1.0,
                         control,
                         attachment,
                     });
@@ -352,6 +356,14 @@ impl AeroStrips {
             s.lift_slope_factor = f;
         }
         Ok(())
+    }
+
+    /// Scales every strip's indicial lag rates by β² of `pg` (compressible Wagner and Küssner
+    /// functions φ(β²s), ψ(β²s)); the lift slopes are set apart (VLM factors or 1/β).
+    pub fn set_compressibility(&mut self, pg: &super::compressibility::PrandtlGlauert) {
+        for s in &mut self.strips {
+            s.lag_rate_scale = pg.lag_rate_scale();
+        }
     }
 
     /// Factors c_lα,eff/2π of the VLM's decoupled strip slopes (see [`super::vlm::StripSlope`]),

@@ -193,7 +193,7 @@ pub(crate) fn strip_loads(
             - mass * b * b / 8.0 * pitch_acceleration)
         + arm(ChordPoint::MidChord).cross(&(en * f_mass))
         + arm(ChordPoint::ThreeQuarterChord).cross(&(en * f_rate));
-    let rate = speed / b;
+    let rate = s.lag_rate_scale * speed / b;
     let rates = [
         WAGNER.exponents[0] * rate * (incidence - z1),
         WAGNER.exponents[1] * rate * (incidence - z2),

@@ -21,11 +21,16 @@
 //!   wing group (components of kind wing) and the other surfaces do not influence each other:
 //!   strip theory adds the wing's downwash at the tail through dε/dα, so tail slopes taken from
 //!   the coupled system would count it twice. Surfaces within a group (HTP–VTP) do interact.
+//! - Compressibility (Göthert, [`super::compressibility`]): at Mach M the influence matrix is
+//!   that of the lattice stretched by 1/β in x; the Kutta–Joukowski forces of its circulations
+//!   on the real bound legs (whose x̂ × (B − A) the stretch leaves alone) are the compressible
+//!   loads, and the downwash at a point is the stretched lattice's at the stretched point.
 
 use faer::Mat;
 use faer::linalg::solvers::Solve;
 use nalgebra::Vector3;
 
+use super::compressibility::PrandtlGlauert;
 use crate::model::{ComponentKind, ValidatedModel};
 
 type V3 = Vector3<f64>;
@@ -197,14 +202,20 @@ pub struct VlmSolution {
     /// Side-force slope dC_Y/dβ_y (y force, all surfaces) [1/rad].
     pub side_force_slope: f64,
     pub surfaces: Vec<SurfaceSlopes>,
-    /// Bound-leg ends and circulation per unit α (V∞ = 1) of the wing horseshoes.
+    /// Mach number of the solution (0: incompressible) [-].
+    pub mach: f64,
+    /// Bound-leg ends (in the Göthert-stretched lattice) and circulation per unit α (V∞ = 1)
+    /// of the wing horseshoes.
     wing_vortices: Vec<(V3, V3, f64)>,
+    /// The Göthert stretch 1/β of x (1 when incompressible).
+    stretch: f64,
 }
 
 impl VlmSolution {
     /// Downwash gradient dε/dα at `point` induced by the wing lattice only: ε = −w/V∞, w the
     /// z velocity the wing horseshoes (decoupled strengths per unit α) induce there.
     pub fn downwash_gradient(&self, point: V3) -> f64 {
+        let point = V3::new(point.x * self.stretch, point.y, point.z);
         -self
             .wing_vortices
             .iter()
@@ -323,10 +334,37 @@ impl VortexLattice {
     /// coupled (all surfaces: totals and shares) and once with the wing group decoupled from
     /// the other surfaces (strip slopes, the wing's vortex system for the downwash).
     pub fn solve(&self, reference_area: f64) -> Result<VlmSolution, VlmError> {
+        self.solve_compressible(reference_area, PrandtlGlauert::INCOMPRESSIBLE)
+    }
+
+    /// [`VortexLattice::solve`] at the Mach number of `pg`: the influence matrix of the
+    /// lattice stretched by 1/β in x (Göthert), forces on the real bound legs.
+    pub fn solve_compressible(
+        &self,
+        reference_area: f64,
+        pg: PrandtlGlauert,
+    ) -> Result<VlmSolution, VlmError> {
         if !(reference_area.is_finite() && reference_area > 0.0) {
             return Err(VlmError::BadReferenceArea(reference_area));
         }
-        let p = &self.panels;
+        let stretch = pg.stretch();
+        let stretched: Vec<Panel>;
+        let p = if stretch == 1.0 {
+            &self.panels
+        } else {
+            let x = |v: V3| V3::new(v.x * stretch, v.y, v.z);
+            stretched = self
+                .panels
+                .iter()
+                .map(|q| Panel {
+                    a: x(q.a),
+                    b: x(q.b),
+                    collocation: x(q.collocation),
+                    ..*q
+                })
+                .collect();
+            &stretched
+        };
         let n = p.len();
         let all: Vec<usize> = (0..n).collect();
         let coupled = solve_system(p, &all)?;
@@ -381,10 +419,12 @@ impl VortexLattice {
             cl_alpha: lift(&coupled[0], 0..n),
             side_force_slope: to_coefficient * side,
             surfaces,
+            mach: pg.mach(),
             wing_vortices: wing
                 .iter()
                 .map(|&i| (p[i].a, p[i].b, decoupled[0][i]))
                 .collect(),
+            stretch,
         })
     }
 }

@@ -12,8 +12,8 @@ use crate::aero::strip_block::{
 };
 use crate::aero::vlm::{VlmError, VlmSolution};
 use crate::aero::{
-    AeroOptions, AeroStrips, FlightCondition, NodeAcceleration, NodeMotion, StripAero, StripError,
-    TailDownwash, VlmOptions, VortexLattice,
+    AeroOptions, AeroStrips, FlightCondition, NodeAcceleration, NodeMotion, PrandtlGlauert,
+    StripAero, StripError, TailDownwash, VlmOptions, VortexLattice,
 };
 use crate::model::ValidatedModel;
 use crate::structure::{
@@ -70,6 +70,8 @@ pub struct AeroelasticModel {
     pub flight: FlightPoint,
     /// Whether strip lift slopes carry the vortex-lattice 3D correction.
     pub vlm_corrected: bool,
+    /// The Prandtl–Glauert correction of the strips and the lattice (Mach 0: incompressible).
+    pub compressibility: PrandtlGlauert,
 }
 
 impl AeroelasticModel {
@@ -81,7 +83,28 @@ impl AeroelasticModel {
         zeta: f64,
         vlm: bool,
     ) -> Result<Self, AeroelasticError> {
-        Self::build(model, flight, zeta, vlm, None)
+        Self::build(
+            model,
+            flight,
+            zeta,
+            vlm,
+            None,
+            PrandtlGlauert::INCOMPRESSIBLE,
+        )
+    }
+
+    /// As [`AeroelasticModel::new`] (or [`AeroelasticModel::with_vlm_cache`]) at the Mach
+    /// number of `pg`: the lattice solved with Göthert's stretch, the strips' lift slopes 1/β
+    /// without it, and the lag rates scaled by β².
+    pub fn compressible(
+        model: &ValidatedModel,
+        flight: FlightPoint,
+        zeta: f64,
+        vlm: bool,
+        pg: PrandtlGlauert,
+        cache: Option<&VlmCache>,
+    ) -> Result<Self, AeroelasticError> {
+        Self::build(model, flight, zeta, vlm, cache, pg)
     }
 
     /// As [`AeroelasticModel::new`], taking the vortex-lattice solution from `cache` when the
@@ -93,7 +116,14 @@ impl AeroelasticModel {
         vlm: bool,
         cache: &VlmCache,
     ) -> Result<Self, AeroelasticError> {
-        Self::build(model, flight, zeta, vlm, Some(cache))
+        Self::build(
+            model,
+            flight,
+            zeta,
+            vlm,
+            Some(cache),
+            PrandtlGlauert::INCOMPRESSIBLE,
+        )
     }
 
     fn build(
@@ -102,6 +132,7 @@ impl AeroelasticModel {
         zeta: f64,
         vlm: bool,
         cache: Option<&VlmCache>,
+        pg: PrandtlGlauert,
     ) -> Result<Self, AeroelasticError> {
         let linear = LinearStructure::new(model)?;
         let modes = ModalAnalysis::default().solve(&linear)?;
@@ -123,15 +154,19 @@ impl AeroelasticModel {
                 VortexLattice::from_model(model, &VlmOptions::default()).map_err(vlm_error)?;
             let tail = lattice.tail_point();
             let solution = match cache {
-                Some(c) => c.solve(lattice, area),
-                None => lattice.solve(area),
+                Some(c) => c.solve(lattice, area, pg),
+                None => lattice.solve_compressible(area, pg),
             }
             .map_err(vlm_error)?;
             let factors = strips.vlm_lift_slope_factors(&solution)?;
             strips.set_lift_slope_factors(&factors)?;
             downwash =
                 tail.and_then(|p| TailDownwash::new(&strips, solution.downwash_gradient(p), p));
+        } else if pg != PrandtlGlauert::INCOMPRESSIBLE {
+            let factors = vec![pg.lift_slope_factor(); strips.len()];
+            strips.set_lift_slope_factors(&factors)?;
         }
+        strips.set_compressibility(&pg);
         let aero = StripAero::new(
             strips,
             FlightCondition {
@@ -151,6 +186,7 @@ impl AeroelasticModel {
             damping: Arc::new(damping),
             flight,
             vlm_corrected: vlm,
+            compressibility: pg,
         })
     }
 
@@ -414,16 +450,25 @@ pub struct VlmCache {
 }
 
 impl VlmCache {
-    fn solve(&self, lattice: VortexLattice, area: f64) -> Result<VlmSolution, VlmError> {
+    fn solve(
+        &self,
+        lattice: VortexLattice,
+        area: f64,
+        pg: PrandtlGlauert,
+    ) -> Result<VlmSolution, VlmError> {
         let find = |list: &[(VortexLattice, f64, VlmSolution)]| {
             list.iter()
-                .find(|(l, a, _)| *l == lattice && a.to_bits() == area.to_bits())
+                .find(|(l, a, s)| {
+                    *l == lattice
+                        && a.to_bits() == area.to_bits()
+                        && s.mach.to_bits() == pg.mach().to_bits()
+                })
                 .map(|hit| hit.2.clone())
         };
         if let Some(hit) = find(&self.solved.lock().unwrap_or_else(|e| e.into_inner())) {
             return Ok(hit);
         }
-        let solution = lattice.solve(area)?;
+        let solution = lattice.solve_compressible(area, pg)?;
         let mut list = self.solved.lock().unwrap_or_else(|e| e.into_inner());
         if find(&list).is_none() {
             list.push((lattice, area, solution.clone()));

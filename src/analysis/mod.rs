@@ -4,6 +4,7 @@
 mod aero_forcing;
 mod aeroelastic;
 mod flight_motion;
+mod flight_spec;
 mod flutter;
 mod gust_response;
 mod model_summary;
@@ -39,9 +40,9 @@ pub use model_summary::{
     AeroSummary, Counts, ModeSummary, ModelSummary, SUMMARY_MODES, SpanwiseLiftSlope, SummaryError,
 };
 pub use request::{
-    ANALYSIS_SCHEMA, AnalysisError, AnalysisOptions, AnalysisRequest, AnalysisResult, FlightSpec,
-    GustAxis, GustSense, GustSpec, Increment, KinematicsChoice, ModelSource, TrimSpec,
-    control_variables, pitch_control_issue, run_analysis,
+    ANALYSIS_SCHEMA, AnalysisError, AnalysisOptions, AnalysisRequest, AnalysisResult,
+    Compressibility, FlightReport, FlightSpec, GustAxis, GustSense, GustSpec, Increment,
+    KinematicsChoice, ModelSource, TrimSpec, control_variables, pitch_control_issue, run_analysis,
 };
 pub(crate) use request_check::Issues;
 pub use request_check::{

@@ -5,12 +5,15 @@ use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 use super::aeroelastic::{AeroelasticError, AeroelasticModel, FlightPoint};
+pub use super::flight_spec::{Compressibility, FlightReport, FlightSpec};
 use super::flutter::{StaticDivergence, divergence_behind, divergence_note};
 use super::gust_response::{GustResponse, GustRunError, GustRunOptions, gust_response};
 use super::result_numbers::Provenance;
 use super::run_result::RunResult;
 use super::trim::{TrimError, TrimOptions, trim};
-use crate::aero::{GustDirection, GustEncounter, GustError, GustProfile, GustSign};
+use crate::aero::{
+    CompressibilityError, GustDirection, GustEncounter, GustError, GustProfile, GustSign,
+};
 use crate::model::{StickModel, ValidatedModel};
 use crate::structure::Kinematics;
 
@@ -164,27 +167,6 @@ impl Default for AnalysisOptions {
     }
 }
 
-/// Flight condition of a request.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
-pub struct FlightSpec {
-    /// Air density ρ [kg/m³] (sea-level ISA 1.225; at most 2).
-    #[schemars(extend("exclusiveMinimum" = 0), range(max = 2.0))]
-    pub density: f64,
-    /// True airspeed V [m/s] (1 to 1000: flight, and about Mach 3 at sea level).
-    #[schemars(range(min = 1.0, max = 1000.0))]
-    pub airspeed: f64,
-    /// Load factor n of the trimmed flight (lift = n·weight) [-] (|n| ≤ 10, beyond any
-    /// aircraft's envelope).
-    #[serde(default = "one")]
-    #[schemars(range(min = -10.0, max = 10.0))]
-    pub load_factor: f64,
-}
-
-fn one() -> f64 {
-    1.0
-}
-
 /// How the aircraft is trimmed.
 #[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
@@ -291,6 +273,8 @@ pub struct Increment {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct AnalysisResult {
     pub model: String,
+    /// Altitude, density, every airspeed, dynamic pressure and the compressibility used.
+    pub flight: FlightReport,
     /// The inputs' hashes and the code version, when the caller knows them (the CLI does).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub inputs: Option<Provenance>,
@@ -314,6 +298,8 @@ pub enum AnalysisError {
     Model(#[from] AeroelasticError),
     #[error("$.gust: {0}")]
     Gust(#[from] GustError),
+    #[error("$.flight: {0}")]
+    Compressibility(#[from] CompressibilityError),
     #[error(
         "$.trim.pitch_control: \"{name}\" is not a control variable of the model; expected one \
          of [{}]", available.join(", ")
@@ -353,7 +339,9 @@ pub fn run_analysis(
         gravity: super::aeroelastic::STANDARD_GRAVITY,
     };
     let trim_options = request.trim.options(&control_variables(model.model()))?;
-    let system = AeroelasticModel::new(model, flight, o.damping_ratio, o.vlm_correction)?;
+    let pg = request.flight.prandtl_glauert()?;
+    let system =
+        AeroelasticModel::compressible(model, flight, o.damping_ratio, o.vlm_correction, pg, None)?;
     let encounter = request.gust.encounter(flight.airspeed)?;
     let kinds: Vec<Kinematics> = match request.kinematics {
         KinematicsChoice::Linear => vec![Kinematics::Linear],
@@ -396,12 +384,20 @@ pub fn run_analysis(
     Ok((
         AnalysisResult {
             model: model.model().name.clone(),
+            flight: request.flight.report(),
             inputs: None,
             runs,
             nonlinear_increment,
             assumptions: vec![
                 "thrust equals drag: surge is held and no drag is modelled on the strips",
-                "unsteady strip theory (Wagner/Küssner lags, apparent mass) with vortex-lattice 3D lift slopes; incompressible",
+                match request.flight.compressibility_used() {
+                    Compressibility::None => {
+                        "unsteady strip theory (Wagner/Küssner lags, apparent mass) with vortex-lattice 3D lift slopes; incompressible"
+                    }
+                    Compressibility::PrandtlGlauert => {
+                        "unsteady strip theory (Wagner/Küssner lags on the time scale β²s, incompressible apparent mass) with vortex-lattice 3D lift slopes; Prandtl–Glauert compressibility (Göthert's stretch on the lattice, 2π/β on uncorrected strips), subsonic to Mach 0.85"
+                    }
+                },
                 "wing downwash at the tail: ε = (dε/dα)·ᾱ_w(t − l_t/V), dε/dα from the vortex lattice, on the tail strips as a flow angle (not in the stability analyses)",
                 "linear runs: the nonlinear model linearised about the jig at the trimmed attitude and HTP setting",
                 "Küssner lag states driven linearly by the gust velocity normal to the local relative wind",
@@ -409,6 +405,11 @@ pub fn run_analysis(
             units: ["one_g", "max", "min"]
                 .into_iter()
                 .map(|f| (format!("nonlinear_increment[].{f}"), "N·m"))
+                .chain(
+                    super::flight_spec::FLIGHT_UNITS
+                        .iter()
+                        .map(|&(f, u)| (format!("flight.{f}"), u)),
+                )
                 .collect(),
         },
         histories,

@@ -3,7 +3,9 @@
 //! (`flexloads schema analysis`). The bounds here are the `minimum`/`exclusiveMinimum` of the
 //! schema (`tests/contracts.rs` checks that both agree).
 
+use super::flight_spec::{AltitudeFlight, Compressibility};
 use super::request::{ANALYSIS_SCHEMA, AnalysisOptions, AnalysisRequest, FlightSpec, GustSpec};
+use crate::aero::{Airspeed, Atmosphere, MACH_LIMIT};
 use crate::model::ValidationIssue;
 
 /// Issue code of a number outside its admissible range.
@@ -54,9 +56,32 @@ pub const MAX_DENSITY: f64 = 2.0;
 /// 2.5; aerobatic categories ±6 to 9).
 pub const MAX_LOAD_FACTOR: f64 = 10.0;
 
-/// The flight condition at `prefix` (`$.flight`): 0 < ρ ≤ 2 kg/m³, 1 ≤ V ≤ 1000 m/s, |n| ≤ 10.
+/// The flight condition at `prefix` (`$.flight`): 0 < ρ ≤ 2 kg/m³, 1 ≤ V ≤ 1000 m/s, |n| ≤ 10;
+/// or an altitude in the ISA model's range and a subsonic airspeed of Mach ≤ 0.85.
 pub fn flight_issues(f: &FlightSpec, prefix: &str) -> Vec<ValidationIssue> {
     let mut i = Issues::new(prefix);
+    match &f.altitude {
+        None => density_form_issues(f, &mut i),
+        Some(a) => altitude_form_issues(a, &mut i),
+    }
+    i.number(
+        ".load_factor",
+        f.load_factor,
+        f.load_factor.abs() <= MAX_LOAD_FACTOR,
+        "a load factor ≥ -10 and ≤ 10 [-]",
+    );
+    i.list
+}
+
+fn density_form_issues(f: &FlightSpec, i: &mut Issues) {
+    if f.compressibility == Some(Compressibility::PrandtlGlauert) {
+        i.push(
+            ".compressibility",
+            "needs_mach_number",
+            "`none` with `density` and `airspeed` (no temperature, so no Mach number); for              Prandtl–Glauert give `altitude` and one of `eas`, `tas`, `cas`, `mach`",
+            "\"prandtl_glauert\"".into(),
+        );
+    }
     i.number(
         ".density",
         f.density,
@@ -69,13 +94,42 @@ pub fn flight_issues(f: &FlightSpec, prefix: &str) -> Vec<ValidationIssue> {
         (MIN_AIRSPEED..=MAX_AIRSPEED).contains(&f.airspeed),
         "a true airspeed ≥ 1 and ≤ 1000 [m/s]",
     );
+}
+
+fn altitude_form_issues(a: &AltitudeFlight, i: &mut Issues) {
+    let atmosphere = Atmosphere::at(a.altitude);
     i.number(
-        ".load_factor",
-        f.load_factor,
-        f.load_factor.abs() <= MAX_LOAD_FACTOR,
-        "a load factor ≥ -10 and ≤ 10 [-]",
+        ".altitude",
+        a.altitude,
+        atmosphere.is_ok(),
+        "an ISA pressure altitude ≥ -5000 and ≤ 20000 [m] (troposphere and lower stratosphere)",
     );
-    i.list
+    let field = format!(".{}", a.speed_field());
+    let (value, expected) = match a.speed {
+        Airspeed::Mach(m) => (m, "a Mach number > 0 and ≤ 0.85 [-]"),
+        Airspeed::Eas(v) | Airspeed::Tas(v) | Airspeed::Cas(v) => (
+            v,
+            "an airspeed > 0 [m/s] of Mach ≤ 0.85 at the altitude (the limit of the linear \
+             subsonic aerodynamics) and ≥ 1 m/s TAS",
+        ),
+    };
+    if !(value.is_finite() && value > 0.0) {
+        i.number(&field, value, false, expected);
+        return;
+    }
+    let Ok(atmosphere) = atmosphere else {
+        return;
+    };
+    match atmosphere.airspeeds(a.speed) {
+        Ok(s) if s.mach <= MACH_LIMIT && s.tas >= MIN_AIRSPEED => {}
+        Ok(s) => i.push(
+            &field,
+            OUT_OF_RANGE,
+            expected,
+            format!("{value} (Mach {:.3}, TAS {:.2} m/s)", s.mach, s.tas),
+        ),
+        Err(e) => i.push(&field, OUT_OF_RANGE, expected, format!("{value} ({e})")),
+    }
 }
 
 /// Solver options at `prefix` (`$.options`): h > 0, duration > 0, ρ∞ ∈ [0, 1], ζ ≥ 0.
@@ -177,6 +231,8 @@ mod tests {
             density: 0.0,
             airspeed: -1.0,
             load_factor: f64::NAN,
+            altitude: None,
+            compressibility: None,
         };
         let paths: Vec<String> = flight_issues(&f, "$.flight")
             .into_iter()

@@ -80,11 +80,17 @@ fn prepare(document: &str, spec: &RunSpec) -> Result<PreparedPoint, String> {
     let model = StickModel::from_json_str(document)
         .and_then(StickModel::validate)
         .map_err(|e| format!("model: {e}"))?;
-    let system = AeroelasticModel::new(
+    let pg = spec
+        .flight
+        .prandtl_glauert()
+        .map_err(|e| format!("flight: {e}"))?;
+    let system = AeroelasticModel::compressible(
         &model,
         flight_point(spec),
         spec.options.damping_ratio,
         spec.options.vlm_correction,
+        pg,
+        None,
     )
     .map_err(|e| format!("aeroelastic model: {e}"))?;
     Ok(PreparedPoint {

@@ -125,12 +125,17 @@ fn run_design_point(
         load_factor: f.load_factor,
         gravity: STANDARD_GRAVITY,
     };
-    let system = match AeroelasticModel::with_vlm_cache(
+    let pg = match f.prandtl_glauert() {
+        Ok(pg) => pg,
+        Err(e) => return fail_all(format!("flight: {e}")),
+    };
+    let system = match AeroelasticModel::compressible(
         &model,
         flight,
         o.damping_ratio,
         o.vlm_correction,
-        vlm,
+        pg,
+        Some(vlm),
     ) {
         Ok(s) => s,
         Err(e) => return fail_all(format!("aeroelastic model: {e}")),

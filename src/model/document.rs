@@ -26,6 +26,8 @@ pub const MALFORMED_JSON: &str = "malformed_json";
 const CODES: &[&str] = &[
     "mixed_parameter_forms",
     "missing_parameter_form",
+    "mixed_flight_forms",
+    "missing_flight_form",
     "invalid_value",
 ];
 
