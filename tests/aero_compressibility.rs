@@ -152,8 +152,7 @@ fn strips_without_the_lattice_take_2pi_over_beta_and_lags_on_beta_squared_time()
 
 #[test]
 fn beyond_the_mach_limit_the_correction_is_refused() {
-    assert_eq!(MACH_LIMIT, 0.85);
-    assert!(PrandtlGlauert::new(0.85).is_ok());
+    assert!(PrandtlGlauert::new(MACH_LIMIT).is_ok());
     for m in [0.851, 1.0, -0.1, f64::NAN] {
         let e = PrandtlGlauert::new(m).expect_err("refused");
         assert!(e.to_string().contains("transonic"), "{e}");

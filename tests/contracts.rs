@@ -389,6 +389,17 @@ fn documents(format: &str) -> Vec<Value> {
             }));
         out.push(more);
     }
+    // The flight by ISA altitude and each of its airspeeds (issue 18).
+    for (field, value) in [
+        ("eas", 120.0),
+        ("tas", 150.0),
+        ("cas", 130.0),
+        ("mach", 0.5),
+    ] {
+        let mut altitude = first.clone();
+        altitude["flight"] = json!({ "altitude": 3000.0, field: value, "load_factor": 1.0 });
+        out.push(altitude);
+    }
     for model in examples_of("stick-model") {
         let mut inline = first.clone();
         inline["model"] = model;

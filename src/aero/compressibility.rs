@@ -4,9 +4,10 @@
 //! them holds.
 //!
 //! Sources: Göthert's rule for 3D linearised subsonic flow (B. Göthert, "Plane and
-//! three-dimensional flow at high subsonic speeds", NACA TM 1105, 1946): the compressible wing at M equals the incompressible wing stretched by 1/β in x with pressures
-//! divided by β, so Kutta–Joukowski loads from the stretched lattice's circulations are the
-//! compressible loads; the indicial time scaling s → β²s of Beddoes (1984, *Vertica* 8(1),
+//! three-dimensional flow at high subsonic speeds", NACA TM 1105, 1946): the compressible wing
+//! at M equals the incompressible wing stretched by 1/β in x with pressures divided by β, so
+//! Kutta–Joukowski loads from the stretched lattice's circulations are the compressible loads;
+//! the indicial time scaling s → β²s of Beddoes (1984, *Vertica* 8(1),
 //! "Practical computation of unsteady lift") as used by Leishman (*Principles of Helicopter
 //! Aerodynamics*, 2nd ed., §8.14, φ(s, M) = 1 − Σ A_i exp(−b_i β² s)).
 

@@ -50,12 +50,11 @@ pub struct FlightSpec {
     pub compressibility: Option<Compressibility>,
 }
 
-/// The JSON object of `$.flight`: both forms' fields together.
+/// Flight condition: `density` and `airspeed` (TAS), or `altitude` and exactly one of `eas`,
+/// `tas`, `cas`, `mach`; `load_factor` and `compressibility` with either.
 #[derive(Clone, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 #[schemars(rename = "FlightSpec")]
-/// Flight condition: `density` and `airspeed` (TAS), or `altitude` and exactly one of `eas`,
-/// `tas`, `cas`, `mach`; `load_factor` and `compressibility` with either.
 struct FlightFields {
     /// Air density ρ [kg/m³] (sea-level ISA 1.225; at most 2), with `airspeed`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -75,22 +74,24 @@ struct FlightFields {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     #[schemars(range(min = -5000.0, max = 20000.0))]
     altitude: Option<f64>,
-    /// Equivalent airspeed [m/s EAS], with `altitude`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    #[schemars(extend("exclusiveMinimum" = 0))]
-    eas: Option<f64>,
-    /// True airspeed [m/s TAS], with `altitude`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    #[schemars(extend("exclusiveMinimum" = 0))]
-    tas: Option<f64>,
-    /// Calibrated airspeed [m/s CAS] (compressible pitot relation, subsonic), with `altitude`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    #[schemars(extend("exclusiveMinimum" = 0))]
-    cas: Option<f64>,
-    /// Mach number [-] (at most 0.85, the limit of the linear subsonic aerodynamics), with
+    /// Equivalent airspeed [m/s EAS] (≥ 1, and of Mach ≤ 0.85 at the altitude), with
     /// `altitude`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    #[schemars(extend("exclusiveMinimum" = 0), range(max = 0.85))]
+    #[schemars(range(min = 1.0))]
+    eas: Option<f64>,
+    /// True airspeed [m/s TAS] (≥ 1, and of Mach ≤ 0.85 at the altitude), with `altitude`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(range(min = 1.0))]
+    tas: Option<f64>,
+    /// Calibrated airspeed [m/s CAS] (compressible pitot relation, subsonic; ≥ 1, and of
+    /// Mach ≤ 0.85 at the altitude), with `altitude`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(range(min = 1.0))]
+    cas: Option<f64>,
+    /// Mach number [-] (0.01 to 0.85, the limit of the linear subsonic aerodynamics), with
+    /// `altitude`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(range(min = 0.01, max = 0.85))]
     mach: Option<f64>,
     /// Compressibility of the aerodynamics; default `prandtl_glauert` with `altitude` (the
     /// Mach number is known), `none` with `density` (it is not).

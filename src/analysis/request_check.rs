@@ -50,6 +50,8 @@ pub const MIN_AIRSPEED: f64 = 1.0;
 /// Fastest true airspeed [m/s]: about Mach 3 at sea level; the strip theory is
 /// incompressible, so this only keeps the numbers finite, it does not make them valid.
 pub const MAX_AIRSPEED: f64 = 1000.0;
+/// Slowest Mach number of a flight given by altitude [-] (about 3 m/s).
+pub const MIN_MACH: f64 = 0.01;
 /// Densest air [kg/m³]: sea-level ISA is 1.225, the coldest surface air about 1.5.
 pub const MAX_DENSITY: f64 = 2.0;
 /// Largest |load factor| of a trim [-]: beyond any aircraft's envelope (CS-25 limit loads −1 to
@@ -105,15 +107,16 @@ fn altitude_form_issues(a: &AltitudeFlight, i: &mut Issues) {
         "an ISA pressure altitude ≥ -5000 and ≤ 20000 [m] (troposphere and lower stratosphere)",
     );
     let field = format!(".{}", a.speed_field());
-    let (value, expected) = match a.speed {
-        Airspeed::Mach(m) => (m, "a Mach number > 0 and ≤ 0.85 [-]"),
+    let (value, least, expected) = match a.speed {
+        Airspeed::Mach(m) => (m, MIN_MACH, "a Mach number ≥ 0.01 and ≤ 0.85 [-]"),
         Airspeed::Eas(v) | Airspeed::Tas(v) | Airspeed::Cas(v) => (
             v,
-            "an airspeed > 0 [m/s] of Mach ≤ 0.85 at the altitude (the limit of the linear \
-             subsonic aerodynamics) and ≥ 1 m/s TAS",
+            MIN_AIRSPEED,
+            "an airspeed ≥ 1 [m/s] of Mach ≤ 0.85 at the altitude (the limit of the linear \
+             subsonic aerodynamics)",
         ),
     };
-    if !(value.is_finite() && value > 0.0) {
+    if !(value.is_finite() && value >= least) {
         i.number(&field, value, false, expected);
         return;
     }
@@ -121,7 +124,7 @@ fn altitude_form_issues(a: &AltitudeFlight, i: &mut Issues) {
         return;
     };
     match atmosphere.airspeeds(a.speed) {
-        Ok(s) if s.mach <= MACH_LIMIT && s.tas >= MIN_AIRSPEED => {}
+        Ok(s) if s.mach <= MACH_LIMIT => {}
         Ok(s) => i.push(
             &field,
             OUT_OF_RANGE,
