@@ -637,6 +637,10 @@ components:
     RunStatus:
       type: string
       enum: [queued, running, done, failed, cancelled]
+    FailureKind:
+      type: string
+      description: "What made a run fail: invalid_input (fix the request or model), not_converged, diverged, unstable (past a flutter or divergence speed), beyond_validity (beyond attached flow), worker_lost (its workers died running it), store, internal (a bug: please report it), unclassified (failed before kinds were stored)."
+      enum: [invalid_input, not_converged, diverged, unstable, beyond_validity, worker_lost, store, internal, unclassified]
     Run:
       type: object
       required: [run_id, kinematics, status, attempts, created_at, started_at, finished_at]
@@ -649,6 +653,7 @@ components:
         started_at: { type: [integer, "null"] }
         finished_at: { type: [integer, "null"] }
         error: { type: string, description: The stated reason of a failed run. }
+        error_kind: { $ref: "#/components/schemas/FailureKind" }
         result: { $ref: "#/components/schemas/RunResult" }
     RunResult:
       type: object
@@ -845,12 +850,14 @@ components:
           type: array
           items:
             type: object
-            required: [analysis_index, run_id, status, error]
+            required: [analysis_index, run_id, status, error, error_kind]
             properties:
               analysis_index: { type: integer }
               run_id: { type: integer }
               status: { $ref: "#/components/schemas/RunStatus" }
               error: { type: [string, "null"] }
+              error_kind:
+                oneOf: [{ $ref: "#/components/schemas/FailureKind" }, { type: "null" }]
     Verdict:
       type: string
       enum: [local sensitivity adequate, nonlinear re-analysis required]

@@ -107,11 +107,17 @@ fn monitored_quantities_and_trim_through_the_api_equal_the_cli_runner() {
     // Provenance: the stored model's content hash, the definition's hash with the model by
     // hash, the same from the CLI's path.
     let hash = model["content_hash"].as_str().expect("content hash");
-    assert_eq!(hash, CanonicalModel::of(baseline.model()).hash);
+    assert_eq!(
+        hash,
+        CanonicalModel::of(baseline.model()).expect("encodes").hash
+    );
     assert_eq!(r["inputs"]["model_hash"], hash);
     assert_eq!(
         r["inputs"]["request_hash"],
-        study_provenance(&study, hash).request_hash.as_str()
+        study_provenance(&study, hash)
+            .expect("encodes")
+            .request_hash
+            .as_str()
     );
     assert!(
         r["inputs"]["code_version"]

@@ -19,6 +19,9 @@ mod trim_report;
 mod trim_step;
 mod trim_tangent;
 
+/// The lower layers' failures a run can end with, for the service to classify.
+pub use crate::aero::GustError;
+pub use crate::structure::{FailureReason, NonlinearError, Reached};
 pub use aero_forcing::AeroForcing;
 pub use aeroelastic::{
     AeroelasticError, AeroelasticModel, FlightPoint, STANDARD_GRAVITY, VlmCache, state_at_rest,

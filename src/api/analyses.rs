@@ -123,6 +123,9 @@ pub fn run_view(r: &RunRow) -> Value {
     if let Some(e) = &r.error {
         v["error"] = json!(e);
     }
+    if let Some(k) = r.error_kind {
+        v["error_kind"] = json!(k);
+    }
     if let Some(res) = &r.result {
         v["result"] = serde_json::from_str(res).unwrap_or(Value::Null);
     }

@@ -101,6 +101,8 @@ impl From<SubmissionError> for ApiError {
         let issues = e.issues();
         let status = if code == crate::model::MALFORMED_JSON {
             StatusCode::BAD_REQUEST
+        } else if matches!(e, SubmissionError::Encoding(_)) {
+            StatusCode::INTERNAL_SERVER_ERROR
         } else {
             StatusCode::UNPROCESSABLE_ENTITY
         };

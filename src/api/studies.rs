@@ -199,6 +199,7 @@ pub async fn runs(
             "run_id": r.run_id,
             "status": r.status,
             "error": r.error,
+            "error_kind": r.error_kind,
         })).collect::<Vec<_>>(),
     })))
 }

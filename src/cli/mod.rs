@@ -151,6 +151,8 @@ pub enum CliError {
     #[error(transparent)]
     Json(#[from] serde_json::Error),
     #[error(transparent)]
+    Encode(#[from] flexloads::jobs::EncodeError),
+    #[error(transparent)]
     Summary(#[from] flexloads::analysis::SummaryError),
     #[error("benchmark failed: {0}")]
     Bench(String),

@@ -70,8 +70,8 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
         }
     };
     // The hashes the service would give the same request and its runs.
-    let model_hash = CanonicalModel::of(model.model()).hash;
-    result.inputs = Some(analysis_provenance(&request, &model_hash));
+    let model_hash = CanonicalModel::of(model.model())?.hash;
+    result.inputs = Some(analysis_provenance(&request, &model_hash)?);
     for run in &mut result.runs {
         let spec = RunSpec {
             flight: request.flight,
@@ -80,7 +80,7 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, CliError> {
             options: request.options,
             kinematics: run.kinematics,
         };
-        run.inputs = Some(run_provenance(&model_hash, &spec));
+        run.inputs = Some(run_provenance(&model_hash, &spec)?);
     }
     let mut out = serde_json::to_value(&result)?;
     if args.step_check {

@@ -76,8 +76,8 @@ pub fn run(args: &StudyArgs) -> Result<ExitCode, CliError> {
     };
     results.inputs = Some(study_provenance(
         &study,
-        &CanonicalModel::of(model.model()).hash,
-    ));
+        &CanonicalModel::of(model.model())?.hash,
+    )?);
     let stem = args
         .file
         .file_stem()

@@ -3,9 +3,9 @@
 //! every run of the same model and flight through a small process-wide cache.
 
 use std::collections::VecDeque;
-use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::{Arc, Mutex, OnceLock};
 
+use super::run_failure::RunFailure;
 use super::run_spec::{RunSpec, run_provenance};
 use crate::analysis::{
     AeroelasticModel, FlightPoint, GustResponse, GustRunOptions, RunResult, STANDARD_GRAVITY,
@@ -27,15 +27,42 @@ struct PreparedPoint {
     model: ValidatedModel,
     system: AeroelasticModel,
     /// Linear and nonlinear trims, computed on first use.
-    trims: [OnceLock<Result<TrimState, String>>; 2],
+    trims: [OnceLock<Result<TrimState, RunFailure>>; 2],
 }
 
-type Slot = Arc<OnceLock<Result<Arc<PreparedPoint>, String>>>;
+type Slot = Arc<OnceLock<Result<Arc<PreparedPoint>, RunFailure>>>;
 
-/// The last few prepared design points, keyed by model hash, flight and set-up options.
+/// What a prepared design point is computed from: the model, the flight, the set-up options and
+/// the pitch trim variable (the trims are cached with the point). Numbers by their bits.
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+pub struct DesignPointKey {
+    model_hash: String,
+    density: u64,
+    airspeed: u64,
+    load_factor: u64,
+    damping_ratio: u64,
+    vlm_correction: bool,
+    pitch_control: Option<String>,
+}
+
+impl DesignPointKey {
+    pub fn of(model_hash: &str, spec: &RunSpec) -> DesignPointKey {
+        DesignPointKey {
+            model_hash: model_hash.to_string(),
+            density: spec.flight.density.to_bits(),
+            airspeed: spec.flight.airspeed.to_bits(),
+            load_factor: spec.flight.load_factor.to_bits(),
+            damping_ratio: spec.options.damping_ratio.to_bits(),
+            vlm_correction: spec.options.vlm_correction,
+            pitch_control: spec.trim.pitch_control.clone(),
+        }
+    }
+}
+
+/// The last few prepared design points.
 pub struct DesignPointCache {
     capacity: usize,
-    slots: Mutex<VecDeque<(String, Slot)>>,
+    slots: Mutex<VecDeque<(DesignPointKey, Slot)>>,
 }
 
 impl DesignPointCache {
@@ -46,12 +73,12 @@ impl DesignPointCache {
         }
     }
 
-    fn slot(&self, key: &str) -> Slot {
+    fn slot(&self, key: DesignPointKey) -> Slot {
         let mut slots = match self.slots.lock() {
             Ok(s) => s,
             Err(poisoned) => poisoned.into_inner(),
         };
-        if let Some(i) = slots.iter().position(|(k, _)| k == key)
+        if let Some(i) = slots.iter().position(|(k, _)| *k == key)
             && let Some(entry) = slots.remove(i)
         {
             let slot = entry.1.clone();
@@ -59,7 +86,7 @@ impl DesignPointCache {
             return slot;
         }
         let slot: Slot = Arc::new(OnceLock::new());
-        slots.push_back((key.to_string(), slot.clone()));
+        slots.push_back((key, slot.clone()));
         while slots.len() > self.capacity {
             slots.pop_front();
         }
@@ -76,17 +103,14 @@ fn flight_point(spec: &RunSpec) -> FlightPoint {
     }
 }
 
-fn prepare(document: &str, spec: &RunSpec) -> Result<PreparedPoint, String> {
-    let model = StickModel::from_json_str(document)
-        .and_then(StickModel::validate)
-        .map_err(|e| format!("model: {e}"))?;
+fn prepare(document: &str, spec: &RunSpec) -> Result<PreparedPoint, RunFailure> {
+    let model = StickModel::from_json_str(document).and_then(StickModel::validate)?;
     let system = AeroelasticModel::new(
         &model,
         flight_point(spec),
         spec.options.damping_ratio,
         spec.options.vlm_correction,
-    )
-    .map_err(|e| format!("aeroelastic model: {e}"))?;
+    )?;
     Ok(PreparedPoint {
         model,
         system,
@@ -99,68 +123,41 @@ fn slot_index(k: Kinematics) -> usize {
 }
 
 /// Runs `spec` on the model with content hash `model_hash`; `document` loads the canonical
-/// model text on a cache miss. A solver failure or a panic becomes the stated reason.
+/// model text on a cache miss. A panic is not caught here: the worker confines it to the run.
 pub fn execute(
     cache: &DesignPointCache,
     model_hash: &str,
-    document: impl FnOnce() -> Result<String, String>,
+    document: impl FnOnce() -> Result<String, RunFailure>,
     spec: &RunSpec,
-) -> Result<RunOutput, String> {
-    // The trims are cached with the point, so the pitch trim variable is part of its key.
-    let key = format!(
-        "{model_hash}|{}|{}|{}|{}",
-        serde_json::to_string(&spec.flight).unwrap_or_default(),
-        spec.options.damping_ratio,
-        spec.options.vlm_correction,
-        spec.trim.pitch_control.as_deref().unwrap_or("")
-    );
-    let outcome = catch_unwind(AssertUnwindSafe(|| {
-        let slot = cache.slot(&key);
-        let point = slot
-            .get_or_init(|| document().and_then(|d| prepare(&d, spec)).map(Arc::new))
-            .clone()?;
-        let k = spec.kinematics;
-        let t = point.trims[slot_index(k)]
-            .get_or_init(|| {
-                let options = spec
-                    .trim
-                    .options(point.system.aero.strips().controls())
-                    .map_err(|e| e.to_string())?;
-                trim(&point.system, k, &options)
-                    .map_err(|e| format!("trim ({}): {e}", super::kinematics_name(k)))
-            })
-            .as_ref()
-            .map_err(Clone::clone)?;
-        let encounter = spec
-            .gust
-            .encounter(spec.flight.airspeed)
-            .map_err(|e| format!("gust: {e}"))?;
-        let options = GustRunOptions {
-            step: spec.options.step,
-            duration: spec.options.duration,
-            spectral_radius: spec.options.spectral_radius,
-            ..GustRunOptions::default()
-        };
-        let response = gust_response(&point.model, &point.system, t, encounter, &options)
-            .map_err(|e| format!("gust response ({}): {e}", super::kinematics_name(k)))?;
-        let mut result = RunResult::new(&t.report, &response);
-        result.inputs = Some(run_provenance(model_hash, spec));
-        Ok(RunOutput {
-            result,
-            histories: histories(&response),
+) -> Result<RunOutput, RunFailure> {
+    let slot = cache.slot(DesignPointKey::of(model_hash, spec));
+    let point = slot
+        .get_or_init(|| document().and_then(|d| prepare(&d, spec)).map(Arc::new))
+        .clone()?;
+    let kinematics = spec.kinematics;
+    let t = point.trims[slot_index(kinematics)]
+        .get_or_init(|| {
+            let options = spec.trim.options(point.system.aero.strips().controls())?;
+            trim(&point.system, kinematics, &options)
+                .map_err(|source| RunFailure::Trim { kinematics, source })
         })
-    }));
-    match outcome {
-        Ok(r) => r,
-        Err(panic) => Err(format!(
-            "internal error: the solver panicked ({}); please report it",
-            panic
-                .downcast_ref::<&str>()
-                .map(|s| s.to_string())
-                .or_else(|| panic.downcast_ref::<String>().cloned())
-                .unwrap_or_default()
-        )),
-    }
+        .as_ref()
+        .map_err(Clone::clone)?;
+    let encounter = spec.gust.encounter(spec.flight.airspeed)?;
+    let options = GustRunOptions {
+        step: spec.options.step,
+        duration: spec.options.duration,
+        spectral_radius: spec.options.spectral_radius,
+        ..GustRunOptions::default()
+    };
+    let response = gust_response(&point.model, &point.system, t, encounter, &options)
+        .map_err(|source| RunFailure::Response { kinematics, source })?;
+    let mut result = RunResult::new(&t.report, &response);
+    result.inputs = Some(run_provenance(model_hash, spec)?);
+    Ok(RunOutput {
+        result,
+        histories: histories(&response),
+    })
 }
 
 /// The quantities stored per monitoring station; series are named `station/quantity`.

@@ -8,17 +8,19 @@
 mod executor;
 mod heartbeat;
 mod local_pool;
+mod run_failure;
 mod run_spec;
 mod study_finish;
 mod study_runner;
 mod submission;
 mod worker;
 
-pub use executor::{DesignPointCache, QUANTITIES, RIGID_BODY, RunOutput, execute};
+pub use executor::{DesignPointCache, DesignPointKey, QUANTITIES, RIGID_BODY, RunOutput, execute};
 pub use local_pool::{default_threads, run_parallel};
+pub use run_failure::{RunFailure, panic_message};
 pub use run_spec::{
-    CanonicalModel, RunSpec, analysis_provenance, kinematics_name, new_run, run_provenance,
-    study_provenance,
+    CanonicalModel, EncodeError, RunSpec, analysis_provenance, kinematics_name, new_run,
+    run_provenance, study_provenance,
 };
 pub use study_finish::{StudyOutcome, finish_study};
 pub use study_runner::{AnalysisFailure, StudyRun, StudyRunError, run_study, study_results};

@@ -80,9 +80,13 @@ pub fn finish_study(definition: &str, baseline: &str, runs: &[StudyRunState]) ->
             planned.analyses.len()
         ));
     }
+    let inputs = match study_provenance(&study, &sha256_hex(baseline.as_bytes())) {
+        Ok(p) => p,
+        Err(e) => return StudyOutcome::Failed(e.to_string()),
+    };
     match evaluate_monitored(&planned, &peaks) {
         Ok(mut results) => {
-            results.inputs = Some(study_provenance(&study, &sha256_hex(baseline.as_bytes())));
+            results.inputs = Some(inputs);
             StudyOutcome::Completed {
                 station,
                 results: Box::new(results),

@@ -9,18 +9,21 @@ use std::time::Instant;
 use serde::Serialize;
 
 use super::local_pool::run_parallel;
+use super::run_failure::RunFailure;
 use crate::analysis::{
-    AeroelasticModel, FlightPoint, GustRunOptions, RunResult, STANDARD_GRAVITY, StationResult,
-    TipResult, VlmCache, gust_response, peaks_of, trim,
+    AeroelasticModel, FlightPoint, GustRunOptions, MissingPeaks, RunResult, STANDARD_GRAVITY,
+    StationResult, TipResult, VlmCache, gust_response, peaks_of, trim,
 };
 use crate::kinematics::Kinematics;
+use crate::store::FailureKind;
 use crate::study::{Monitor, PeakPair, PeaksError, StudyPlan, StudyResults, evaluate_monitored};
 
-/// One analysis that could not be completed, with its stated reason.
+/// One analysis that could not be completed, with the kind of failure and its stated reason.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct AnalysisFailure {
     pub analysis: usize,
     pub design_point: usize,
+    pub kind: FailureKind,
     pub reason: String,
 }
 
@@ -68,10 +71,11 @@ pub fn run_study(plan: &StudyPlan, threads: usize, progress: impl FnMut(usize, u
                 Ok(p) => {
                     peaks.insert(analysis, p);
                 }
-                Err(reason) => failures.push(AnalysisFailure {
+                Err(failure) => failures.push(AnalysisFailure {
                     analysis,
                     design_point: plan.analyses[analysis].design_point,
-                    reason,
+                    kind: failure.kind(),
+                    reason: failure.to_string(),
                 }),
             }
         }
@@ -104,18 +108,18 @@ fn run_design_point(
     plan: &StudyPlan,
     dp: usize,
     vlm: &VlmCache,
-) -> Vec<(usize, Result<Vec<PeakPair>, String>)> {
+) -> Vec<(usize, Result<Vec<PeakPair>, RunFailure>)> {
     let mine: Vec<usize> = (0..plan.analyses.len())
         .filter(|&a| plan.analyses[a].design_point == dp)
         .collect();
-    let fail_all = |reason: String| {
+    let fail_all = |failure: RunFailure| {
         mine.iter()
-            .map(|&a| (a, Err(reason.clone())))
+            .map(|&a| (a, Err(failure.clone())))
             .collect::<Vec<_>>()
     };
     let model = match plan.models[dp].clone().validate() {
         Ok(m) => m,
-        Err(e) => return fail_all(format!("model: {e}")),
+        Err(e) => return fail_all(e.into()),
     };
     let o = &plan.options;
     let f = &plan.flight;
@@ -133,15 +137,18 @@ fn run_design_point(
         vlm,
     ) {
         Ok(s) => s,
-        Err(e) => return fail_all(format!("aeroelastic model: {e}")),
+        Err(e) => return fail_all(e.into()),
     };
     let trim_options = match plan.trim.options(system.aero.strips().controls()) {
         Ok(o) => o,
-        Err(e) => return fail_all(e.to_string()),
+        Err(e) => return fail_all(e.into()),
     };
-    let trims: Vec<Result<_, String>> = [Kinematics::Linear, Kinematics::Nonlinear]
+    let trims: Vec<Result<_, RunFailure>> = [Kinematics::Linear, Kinematics::Nonlinear]
         .iter()
-        .map(|&k| trim(&system, k, &trim_options).map_err(|e| format!("trim ({k:?}): {e}")))
+        .map(|&kinematics| {
+            trim(&system, kinematics, &trim_options)
+                .map_err(|source| RunFailure::Trim { kinematics, source })
+        })
         .collect();
     let options = GustRunOptions {
         step: o.step,
@@ -152,18 +159,20 @@ fn run_design_point(
     mine.iter()
         .map(|&a| {
             let planned = &plan.analyses[a];
-            let result = (|| -> Result<Vec<PeakPair>, String> {
-                let t = trims[usize::from(planned.kinematics == Kinematics::Nonlinear)]
+            let kinematics = planned.kinematics;
+            let result = (|| -> Result<Vec<PeakPair>, RunFailure> {
+                let t = trims[usize::from(kinematics == Kinematics::Nonlinear)]
                     .as_ref()
-                    .map_err(|e| e.clone())?;
-                let encounter = plan.gusts[planned.gust]
-                    .spec
-                    .encounter(f.airspeed)
-                    .map_err(|e| format!("gust: {e}"))?;
+                    .map_err(Clone::clone)?;
+                let encounter = plan.gusts[planned.gust].spec.encounter(f.airspeed)?;
                 let r = gust_response(&model, &system, t, encounter, &options)
-                    .map_err(|e| format!("{:?}: {e}", planned.kinematics))?;
+                    .map_err(|source| RunFailure::Response { kinematics, source })?;
                 let result = RunResult::new(&t.report, &r);
-                monitored_peaks(&result.stations, &result.tips, &plan.monitors)
+                Ok(monitored_peaks(
+                    &result.stations,
+                    &result.tips,
+                    &plan.monitors,
+                )?)
             })();
             (a, result)
         })
@@ -175,16 +184,14 @@ pub(crate) fn monitored_peaks(
     stations: &[StationResult],
     tips: &[TipResult],
     monitors: &[Monitor],
-) -> Result<Vec<PeakPair>, String> {
+) -> Result<Vec<PeakPair>, MissingPeaks> {
     monitors
         .iter()
         .map(|m| {
-            peaks_of(stations, tips, m.location(), m.quantity)
-                .map(|p| PeakPair {
-                    max: p.max,
-                    min: p.min,
-                })
-                .map_err(|e| e.to_string())
+            peaks_of(stations, tips, m.location(), m.quantity).map(|p| PeakPair {
+                max: p.max,
+                min: p.min,
+            })
         })
         .collect()
 }

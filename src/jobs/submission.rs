@@ -7,7 +7,7 @@ use std::collections::BTreeMap;
 
 use serde::Serialize;
 
-use super::run_spec::{CanonicalModel, RunSpec, new_run};
+use super::run_spec::{CanonicalModel, EncodeError, RunSpec, new_run};
 use crate::analysis::{
     AnalysisRequest, KinematicsChoice, ModelSource, ModelSummary, SUMMARY_MODES,
 };
@@ -61,6 +61,9 @@ pub enum SubmissionError {
     /// Values the format admits but that cannot be used: all of them.
     #[error("{} invalid value(s); first: {}", .0.len(), .0.first().map(ToString::to_string).unwrap_or_default())]
     Invalid(Vec<ValidationIssue>),
+    /// A document the service could not encode for storage: a fault of the code.
+    #[error(transparent)]
+    Encoding(#[from] EncodeError),
 }
 
 impl SubmissionError {
@@ -80,6 +83,7 @@ impl SubmissionError {
             SubmissionError::Model(_) => "invalid_model",
             SubmissionError::TooLarge { .. } => "too_large",
             SubmissionError::Invalid(_) => "invalid_value",
+            SubmissionError::Encoding(_) => "internal",
         }
     }
 
@@ -94,6 +98,7 @@ impl SubmissionError {
                 expected: format!("at most {limit}"),
                 found: found.to_string(),
             }],
+            SubmissionError::Encoding(_) => Vec::new(),
         }
     }
 
@@ -114,6 +119,7 @@ impl SubmissionError {
                 limit,
                 found,
             },
+            e @ SubmissionError::Encoding(_) => e,
         }
     }
 }
@@ -224,7 +230,7 @@ pub fn prepare_upload(
     let (validated, summary) = validate_upload(model, limits)?;
     Ok(UploadedModel {
         name: validated.model().name.clone(),
-        canonical: CanonicalModel::of(validated.model()),
+        canonical: CanonicalModel::of(validated.model())?,
         summary,
     })
 }
@@ -288,7 +294,7 @@ pub fn analysis_runs(
         KinematicsChoice::Nonlinear => &[Kinematics::Nonlinear],
         KinematicsChoice::Both => &KINEMATICS,
     };
-    Ok(kinds
+    kinds
         .iter()
         .map(|&kinematics| {
             new_run(
@@ -301,8 +307,9 @@ pub fn analysis_runs(
                     kinematics,
                 },
             )
+            .map_err(SubmissionError::from)
         })
-        .collect())
+        .collect()
 }
 
 /// A study expanded into stored work.
@@ -333,7 +340,11 @@ pub fn study_runs(
             found: planned.analyses.len(),
         });
     }
-    let documents: Vec<CanonicalModel> = planned.models.iter().map(CanonicalModel::of).collect();
+    let documents: Vec<CanonicalModel> = planned
+        .models
+        .iter()
+        .map(CanonicalModel::of)
+        .collect::<Result<_, _>>()?;
     let runs = planned
         .analyses
         .iter()
@@ -346,9 +357,9 @@ pub fn study_runs(
                 options: planned.options,
                 kinematics: a.kinematics,
             };
-            (i as i64, new_run(&documents[a.design_point].hash, &spec))
+            Ok((i as i64, new_run(&documents[a.design_point].hash, &spec)?))
         })
-        .collect();
+        .collect::<Result<_, SubmissionError>>()?;
     let names: BTreeMap<String, ()> = study
         .parameters
         .iter()

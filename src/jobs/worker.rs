@@ -13,8 +13,9 @@ use std::time::{Duration, Instant};
 
 use tokio::runtime::Handle;
 
-use super::executor::{DesignPointCache, execute};
+use super::executor::{DesignPointCache, RunOutput, execute};
 use super::heartbeat::Leases;
+use super::run_failure::{RunFailure, panic_message};
 use super::run_spec::RunSpec;
 use super::study_finish::{StudyOutcome, finish_study};
 use crate::store::{
@@ -229,52 +230,68 @@ fn compute_loop(shared: &Shared) {
     }
 }
 
+/// Computes a run on a thread of its own: a panic in the solver (a bug) ends that thread and
+/// the run, as an internal failure, and this compute thread lives on. The cache survives one
+/// (its lock recovers from poisoning; an unfinished entry stays empty).
+fn compute(shared: &Shared, run: &ClaimedRun) -> Result<RunOutput, RunFailure> {
+    let spec: RunSpec = serde_json::from_str(&run.spec)?;
+    let document = || match shared
+        .runtime
+        .block_on(shared.store.document(&run.model_hash))
+    {
+        Ok(Some(d)) => Ok(d),
+        Ok(None) => Err(RunFailure::MissingDocument(run.model_hash.clone())),
+        Err(e) => Err(RunFailure::from(e)),
+    };
+    let solve = || execute(&shared.cache, &run.model_hash, document, &spec);
+    std::thread::scope(|scope| {
+        let spawned = std::thread::Builder::new()
+            .name(format!("flexloads-run-{}", run.id))
+            .spawn_scoped(scope, solve);
+        match spawned {
+            Ok(handle) => handle
+                .join()
+                .unwrap_or_else(|panic| Err(RunFailure::Panicked(panic_message(&*panic)))),
+            Err(e) => {
+                tracing::warn!(
+                    run = run.id,
+                    "no thread for the run ({e}); computing it here"
+                );
+                execute(&shared.cache, &run.model_hash, document, &spec)
+            }
+        }
+    })
+}
+
+/// The stored result and histories of a completed run.
+fn encoded(output: &RunOutput) -> Result<(String, Vec<u8>), RunFailure> {
+    let result =
+        serde_json::to_string(&output.result).map_err(|e| RunFailure::Encoding(e.to_string()))?;
+    Ok((result, encode_series(&output.histories)?))
+}
+
 fn process(shared: &Shared, run: &ClaimedRun) {
     let store = &shared.store;
     let rt = &shared.runtime;
     let start = Instant::now();
-    let outcome = match serde_json::from_str::<RunSpec>(&run.spec) {
-        Ok(spec) => execute(
-            &shared.cache,
-            &run.model_hash,
-            || match rt.block_on(store.document(&run.model_hash)) {
-                Ok(Some(d)) => Ok(d),
-                Ok(None) => Err(format!("model document {} is missing", run.model_hash)),
-                Err(e) => Err(format!("loading the model: {e}")),
-            },
-            &spec,
-        ),
-        Err(e) => Err(format!("unreadable run specification: {e}")),
-    };
-    let written = match outcome {
-        Ok(output) => match (
-            serde_json::to_string(&output.result),
-            encode_series(&output.histories),
-        ) {
-            (Ok(result), Ok(blob)) => {
-                let ok = write_within_lease(shared, run, || {
-                    rt.block_on(store.complete_run(run, &result, &blob))
-                });
-                if matches!(ok, Ok(true)) {
-                    shared.stats.completed.fetch_add(1, Ordering::Relaxed);
-                    let ms = u64::try_from(start.elapsed().as_millis()).unwrap_or(u64::MAX);
-                    shared.stats.compute_ms.fetch_add(ms, Ordering::Relaxed);
-                }
-                ok
+    let written = match compute(shared, run).and_then(|output| encoded(&output)) {
+        Ok((result, blob)) => {
+            let ok = write_within_lease(shared, run, || {
+                rt.block_on(store.complete_run(run, &result, &blob))
+            });
+            if matches!(ok, Ok(true)) {
+                shared.stats.completed.fetch_add(1, Ordering::Relaxed);
+                let ms = u64::try_from(start.elapsed().as_millis()).unwrap_or(u64::MAX);
+                shared.stats.compute_ms.fetch_add(ms, Ordering::Relaxed);
             }
-            (result, blob) => {
-                let why = match (result.err(), blob.err()) {
-                    (Some(e), _) => e.to_string(),
-                    (_, Some(e)) => e.to_string(),
-                    _ => String::new(),
-                };
-                let reason = format!("the result could not be encoded: {why}");
-                write_within_lease(shared, run, || rt.block_on(store.fail_run(run, &reason)))
-            }
-        },
-        Err(reason) => {
-            tracing::info!(run = run.id, %reason, "run failed");
-            let ok = write_within_lease(shared, run, || rt.block_on(store.fail_run(run, &reason)));
+            ok
+        }
+        Err(failure) => {
+            let (kind, reason) = (failure.kind(), failure.to_string());
+            tracing::info!(run = run.id, kind = kind.as_str(), %reason, "run failed");
+            let ok = write_within_lease(shared, run, || {
+                rt.block_on(store.fail_run(run, kind, &reason))
+            });
             if matches!(ok, Ok(true)) {
                 shared.stats.failed.fetch_add(1, Ordering::Relaxed);
             }

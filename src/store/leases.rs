@@ -12,7 +12,7 @@
 
 use sqlx::Row;
 
-use super::{Backend, Store, StoreError, now_ms, random_hex};
+use super::{Backend, FailureKind, Store, StoreError, now_ms, random_hex};
 
 /// Claims of one run after which it is failed whatever the reason (the bound of last resort,
 /// River's and Oban's default attempt count).
@@ -75,7 +75,8 @@ impl Store {
                 return Ok(Some(c.run));
             };
             tracing::warn!(run = c.run.id, %reason, "run failed");
-            self.fail_run(&c.run, &reason).await?;
+            self.fail_run(&c.run, FailureKind::WorkerLost, &reason)
+                .await?;
         }
     }
 
@@ -217,13 +218,20 @@ impl Store {
         Ok(r.rows_affected() == 1)
     }
 
-    /// Marks a held run failed with `reason`; false if the lease was lost.
-    pub async fn fail_run(&self, run: &ClaimedRun, reason: &str) -> Result<bool, StoreError> {
+    /// Marks a held run failed with its `kind` and `reason`; false if the lease was lost.
+    pub async fn fail_run(
+        &self,
+        run: &ClaimedRun,
+        kind: FailureKind,
+        reason: &str,
+    ) -> Result<bool, StoreError> {
         let r = sqlx::query(
-            "UPDATE runs SET status = 'failed', error = $1, finished_at = $2, lease_owner = NULL, \
-             lease_expires_at = NULL WHERE id = $3 AND lease_token = $4 AND status = 'running'",
+            "UPDATE runs SET status = 'failed', error = $1, error_kind = $2, finished_at = $3, \
+             lease_owner = NULL, lease_expires_at = NULL \
+             WHERE id = $4 AND lease_token = $5 AND status = 'running'",
         )
         .bind(reason)
+        .bind(kind.as_str())
         .bind(now_ms())
         .bind(run.id)
         .bind(&run.lease_token)

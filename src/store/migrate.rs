@@ -21,6 +21,12 @@ const MIGRATIONS: &[(i64, &str, &str, &str)] = &[
         include_str!("../../migrations/sqlite/0002_lost_leases.sql"),
         include_str!("../../migrations/postgres/0002_lost_leases.sql"),
     ),
+    (
+        3,
+        "failure kinds",
+        include_str!("../../migrations/sqlite/0003_failure_kinds.sql"),
+        include_str!("../../migrations/postgres/0003_failure_kinds.sql"),
+    ),
 ];
 
 fn migrator(backend: Backend) -> Migrator {

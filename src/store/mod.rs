@@ -6,6 +6,7 @@
 //! a model or runs a solver. Times are Unix milliseconds.
 
 mod analyses;
+mod failure_kind;
 mod history_codec;
 mod keys;
 mod leases;
@@ -20,6 +21,7 @@ use sqlx::AnyPool;
 use sqlx::any::AnyPoolOptions;
 
 pub use analyses::{AnalysisRow, NewAnalysis};
+pub use failure_kind::FailureKind;
 pub use history_codec::{HistoryCodecError, SeriesSet, decode_series, encode_series};
 pub use keys::{ApiKeyInfo, NewApiKey, Tenant};
 pub use leases::{ClaimedRun, MAX_CLAIMS};

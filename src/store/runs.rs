@@ -4,7 +4,7 @@
 use sqlx::AnyConnection;
 use sqlx::Row;
 
-use super::{Page, Store, StoreError, now_ms};
+use super::{FailureKind, Page, Store, StoreError, now_ms};
 
 /// Where a run is in its life.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -53,6 +53,14 @@ fn status_of(s: &str) -> Result<RunStatus, StoreError> {
     RunStatus::parse(s).ok_or_else(|| StoreError::Corrupt(format!("run status {s:?}")))
 }
 
+/// The stored kind of a failure; `None` for a run that has not failed.
+pub(super) fn kind_of(s: Option<String>) -> Result<Option<FailureKind>, StoreError> {
+    s.map(|s| {
+        FailureKind::parse(&s).ok_or_else(|| StoreError::Corrupt(format!("failure kind {s:?}")))
+    })
+    .transpose()
+}
+
 /// A run to enqueue.
 #[derive(Debug, Clone, PartialEq)]
 pub struct NewRun {
@@ -75,13 +83,15 @@ pub struct RunRow {
     #[serde(skip)]
     pub result: Option<String>,
     pub error: Option<String>,
+    /// The kind of failure of a failed run.
+    pub error_kind: Option<FailureKind>,
     pub attempts: i64,
     pub created_at: i64,
     pub started_at: Option<i64>,
     pub finished_at: Option<i64>,
 }
 
-pub(super) const RUN_COLUMNS: &str = "id, status, kinematics, model_hash, spec, result, error, attempts, created_at, started_at, finished_at";
+pub(super) const RUN_COLUMNS: &str = "id, status, kinematics, model_hash, spec, result, error, error_kind, attempts, created_at, started_at, finished_at";
 
 pub(super) fn run_of(r: &sqlx::any::AnyRow) -> Result<RunRow, StoreError> {
     let status: String = r.try_get("status")?;
@@ -93,6 +103,7 @@ pub(super) fn run_of(r: &sqlx::any::AnyRow) -> Result<RunRow, StoreError> {
         spec: r.try_get("spec")?,
         result: r.try_get("result")?,
         error: r.try_get("error")?,
+        error_kind: kind_of(r.try_get("error_kind")?)?,
         attempts: r.try_get("attempts")?,
         created_at: r.try_get("created_at")?,
         started_at: r.try_get("started_at")?,
@@ -124,11 +135,12 @@ pub(super) async fn enqueue(
         // A run cancelled with its study, or abandoned by dying workers, is wanted again;
         // a run that failed in the solver would fail again and keeps its stated reason.
         sqlx::query(
-            "UPDATE runs SET status = 'queued', attempts = 0, error = NULL, finished_at = NULL, \
+            "UPDATE runs SET status = 'queued', attempts = 0, error = NULL, error_kind = NULL, \
+             finished_at = NULL, \
              lease_owner = NULL, lease_token = NULL, lease_expires_at = NULL, lost_owner = NULL, \
              losses = 0, last_loss = NULL \
              WHERE tenant_id = $1 AND run_key = $2 \
-             AND (status = 'cancelled' OR (status = 'failed' AND error LIKE 'abandoned:%'))",
+             AND (status = 'cancelled' OR (status = 'failed' AND error_kind = 'worker_lost'))",
         )
         .bind(tenant)
         .bind(&run.key)

@@ -4,7 +4,7 @@
 use sqlx::Row;
 
 use super::runs::{NewRun, RunStatus, enqueue};
-use super::{Page, Store, StoreError, now_ms, random_id};
+use super::{FailureKind, Page, Store, StoreError, now_ms, random_id};
 
 /// Where a study is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -100,6 +100,7 @@ pub struct StudyRunState {
     pub status: RunStatus,
     pub result: Option<String>,
     pub error: Option<String>,
+    pub error_kind: Option<FailureKind>,
 }
 
 /// Filters of a study listing.
@@ -299,7 +300,7 @@ impl Store {
     /// Every run of study `id` with its status and result, by analysis index.
     pub async fn study_runs(&self, id: &str) -> Result<Vec<StudyRunState>, StoreError> {
         let rows = sqlx::query(
-            "SELECT s.analysis_index, r.id, r.status, r.result, r.error FROM study_runs s \
+            "SELECT s.analysis_index, r.id, r.status, r.result, r.error, r.error_kind FROM study_runs s \
              JOIN runs r ON r.id = s.run_id WHERE s.study_id = $1 ORDER BY s.analysis_index",
         )
         .bind(id)
@@ -315,6 +316,7 @@ impl Store {
                         .ok_or_else(|| StoreError::Corrupt(format!("run status {s:?}")))?,
                     result: r.try_get(3)?,
                     error: r.try_get(4)?,
+                    error_kind: super::runs::kind_of(r.try_get(5)?)?,
                 })
             })
             .collect()

@@ -16,7 +16,7 @@ use super::damping::{ModalDamping, RestrictedDamping};
 use super::damping_carry::CarriedDamping;
 use super::iteration_matrix::{Correction, IterationFactor};
 use super::mirror_subspace::SymmetricSubspace;
-use super::nonlinear::{FailureReason, NonlinearError, NonlinearStructure};
+use super::nonlinear::{FailureReason, NonlinearError, NonlinearStructure, Reached};
 use super::rigid_body::NodeBody;
 use super::rotation::{exp_map, log_map, orthonormalize, tangent_inverse};
 use super::transient::{
@@ -244,7 +244,7 @@ impl<'a> TransientSolver<'a> {
         let gamma_p = sc.gamma / (h * sc.beta);
         let fail = |reason| NonlinearError {
             reason,
-            last_converged_load_factor: state.time,
+            reached: Reached::Time(state.time),
         };
         let theta: Vec<f64> = match predictor {
             Predictor::ConstantVelocity => (0..6 * blocks).map(|i| h * state.velocity[i]).collect(),

@@ -38,8 +38,8 @@ pub use modal_model::{ModalConvergence, ModalMarch, ModalModel, ModalResponse, m
 pub use mode_shape::{Deformation, ModeDescription, describe};
 pub use modes::{DENSE_MODES_MAX_DOFS, ModalAnalysis, NormalModes};
 pub use nonlinear::{
-    FailureReason, LoadCase, NewtonOptions, NonlinearError, NonlinearStructure, StaticEquilibrium,
-    element_local_forces,
+    FailureReason, LoadCase, NewtonOptions, NonlinearError, NonlinearStructure, Reached,
+    StaticEquilibrium, element_local_forces,
 };
 pub use rigid_body::{NodeBody, element_half_body, node_bodies};
 pub use rotation::{exp_map, log_map, orthonormalize, tangent, tangent_inverse};

@@ -69,14 +69,30 @@ pub enum FailureReason {
     NotFinite,
 }
 
+/// How far a failed nonlinear solution got: the last converged load factor λ of a static
+/// solution, the last converged instant of a dynamic one.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Reached {
+    LoadFactor(f64),
+    /// Time [s].
+    Time(f64),
+}
+
+impl std::fmt::Display for Reached {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Reached::LoadFactor(lambda) => write!(f, "after reaching load factor {lambda}"),
+            Reached::Time(t) => write!(f, "after its last converged instant t = {t} s"),
+        }
+    }
+}
+
 /// A failed nonlinear solution: the reason and how far it got.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error(
-    "nonlinear solution failed ({reason:?}) after reaching load factor {last_converged_load_factor}"
-)]
+#[error("nonlinear solution failed ({reason:?}) {reached}")]
 pub struct NonlinearError {
     pub reason: FailureReason,
-    pub last_converged_load_factor: f64,
+    pub reached: Reached,
 }
 
 /// A converged static equilibrium.
@@ -379,7 +395,7 @@ impl NonlinearStructure {
         let (mut increments, mut iterations, mut residual_norm) = (0, 0, 0.0);
         let fail = |reason, lambda| NonlinearError {
             reason,
-            last_converged_load_factor: lambda,
+            reached: Reached::LoadFactor(lambda),
         };
         while lambda < 1.0 {
             let target = (lambda + step).min(1.0);

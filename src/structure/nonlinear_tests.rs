@@ -182,7 +182,7 @@ fn unsupported_model_fails_with_a_stated_reason() {
         .solve_static(&case, &NewtonOptions::default())
         .expect_err("no support");
     assert_eq!(err.reason, FailureReason::SingularTangent);
-    assert_eq!(err.last_converged_load_factor, 0.0);
+    assert_eq!(err.reached, Reached::LoadFactor(0.0));
 }
 
 /// A load far past what the iteration budget can follow stops with MaxIterations and the
@@ -214,5 +214,5 @@ fn exhausted_iterations_report_the_last_converged_load() {
         ),
         "{err}"
     );
-    assert!(err.last_converged_load_factor < 1.0);
+    assert!(matches!(err.reached, Reached::LoadFactor(l) if l < 1.0));
 }

@@ -36,6 +36,21 @@ pub(super) struct Equilibrium {
     pub controls: Vec<f64>,
 }
 
+/// Why the Newton solution of a static aeroelastic equilibrium stopped.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub(super) enum EquilibriumError {
+    #[error(transparent)]
+    Loads(#[from] Box<FlutterError>),
+    #[error("the residual is not finite")]
+    ResidualNotFinite,
+    #[error("the aeroelastic tangent is singular (beyond divergence?)")]
+    SingularTangent,
+    #[error("the configuration is not finite")]
+    ConfigurationNotFinite,
+    #[error("no convergence in {0} Newton iterations")]
+    NotConverged(usize),
+}
+
 /// Newton settings of the static aeroelastic solution.
 #[derive(Debug, Clone)]
 pub(super) struct StaticOptions {
@@ -222,13 +237,15 @@ pub(super) fn equilibrium(
     start: &Configuration,
     speed: f64,
     options: &StaticOptions,
-) -> Result<Equilibrium, String> {
+) -> Result<Equilibrium, EquilibriumError> {
     let linear = &s.linear;
     let n = linear.dof_count();
     let ls = length_scale(linear);
-    let residual = |config: &Configuration| -> Result<(Vec<f64>, Vec<f64>, f64, f64), String> {
+    let steady =
+        |config: &Configuration| steady_loads(linear, aero, config, speed).map_err(Box::new);
+    let residual = |config: &Configuration| -> Result<_, EquilibriumError> {
         let lin = s.linearise(config, &options.loads, 1.0, false);
-        let (f, lag) = steady_loads(linear, aero, config, speed).map_err(|e| e.to_string())?;
+        let (f, lag) = steady(config)?;
         let r: Vec<f64> = lin.residual.iter().zip(&f).map(|(a, b)| a - b).collect();
         Ok((r, lag, norm(&f), lin.roundoff_floor))
     };
@@ -237,7 +254,7 @@ pub(super) fn equilibrium(
     for it in 0..=options.max_iterations {
         let rn = norm(&r);
         if !rn.is_finite() {
-            return Err("the residual is not finite".into());
+            return Err(EquilibriumError::ResidualNotFinite);
         }
         if rn <= options.tolerance * load {
             return Ok(Equilibrium {
@@ -254,11 +271,9 @@ pub(super) fn equilibrium(
             let h = if c % 6 < 3 { STEP * ls } else { STEP };
             let mut dq = vec![0.0; n];
             dq[c] = h;
-            let (fp, _) = steady_loads(linear, aero, &moved(linear, &config, &dq), speed)
-                .map_err(|e| e.to_string())?;
+            let (fp, _) = steady(&moved(linear, &config, &dq))?;
             dq[c] = -h;
-            let (fm, _) = steady_loads(linear, aero, &moved(linear, &config, &dq), speed)
-                .map_err(|e| e.to_string())?;
+            let (fm, _) = steady(&moved(linear, &config, &dq))?;
             for i in 0..n {
                 j[(i, c)] -= (fp[i] - fm[i]) / (2.0 * h);
             }
@@ -266,7 +281,7 @@ pub(super) fn equilibrium(
         let dq = j
             .lu()
             .solve(&DVector::from_iterator(n, r.iter().map(|x| -x)))
-            .ok_or("the aeroelastic tangent is singular (beyond divergence?)")?;
+            .ok_or(EquilibriumError::SingularTangent)?;
         // Full Newton steps (the residual may grow on the way: stiff axial terms react to the
         // second-order stretch of a linear predictor), rotation increments limited to 0.5 rad.
         let largest = dq
@@ -279,7 +294,7 @@ pub(super) fn equilibrium(
         let dqs: Vec<f64> = dq.iter().map(|x| x * scale).collect();
         config = moved(linear, &config, &dqs);
         if !config.is_finite() {
-            return Err("the configuration is not finite".into());
+            return Err(EquilibriumError::ConfigurationNotFinite);
         }
         // At the round-off floor of the internal forces a vanishing correction is convergence.
         let small = dq
@@ -296,10 +311,7 @@ pub(super) fn equilibrium(
             });
         }
     }
-    Err(format!(
-        "no convergence in {} Newton iterations",
-        options.max_iterations
-    ))
+    Err(EquilibriumError::NotConverged(options.max_iterations))
 }
 
 /// Spatial mass matrix of the rotated node bodies in the reduced DOFs.
