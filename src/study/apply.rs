@@ -80,118 +80,23 @@ fn apply_one(
         DesignDelta::WingStiffness {
             components,
             normalised_i11,
-        } => {
-            let selected = if components.is_empty() {
-                let wings: Vec<usize> = (0..m.components.len())
-                    .filter(|&c| m.components[c].kind == ComponentKind::Wing)
-                    .collect();
-                if wings.is_empty() {
-                    return Err(DeltaError::EmptySelection {
-                        delta,
-                        what: "no components named and none of kind \"wing\"".into(),
-                    });
-                }
-                wings
-            } else {
-                resolve(m, delta, components)?
-            };
-            apply_wing_stiffness(m, delta, &selected, *normalised_i11, warnings)
-                .map(DeltaOutcome::WingStiffness)
-        }
+        } => wing_stiffness(m, delta, components, *normalised_i11, warnings),
         DesignDelta::Translate { components, offset } => {
-            check_offset(delta, offset)?;
-            let selected = resolve(m, delta, components)?;
-            Ok(DeltaOutcome::Translated {
-                moved_mass: selected
-                    .iter()
-                    .map(|&c| translate(&mut m.components[c], offset))
-                    .sum(),
-            })
+            translate_components(m, delta, components, offset)
         }
         DesignDelta::TranslateSymmetric { components, offset } => {
-            check_offset(delta, offset)?;
-            let selected = resolve(m, delta, components)?;
-            let mirrored = [offset[0], -offset[1], offset[2]];
-            let right = translate(&mut m.components[selected[0]], offset);
-            let left = translate(&mut m.components[selected[1]], &mirrored);
-            Ok(DeltaOutcome::Translated {
-                moved_mass: right + left,
-            })
+            translate_symmetric(m, delta, components, offset)
         }
         DesignDelta::ScaleMass {
             component,
             mass,
             factor,
-        } => {
-            if !(factor.is_finite() && *factor > 0.0) {
-                return Err(DeltaError::InvalidValue {
-                    delta,
-                    field: "factor",
-                    value: *factor,
-                    expected: "a finite positive mass factor",
-                });
-            }
-            let ci = resolve(m, delta, std::slice::from_ref(component))?[0];
-            let c = &mut m.components[ci];
-            let before = component_mass(c);
-            match mass {
-                Some(id) => {
-                    let lm = c.masses.iter_mut().find(|lm| &lm.id == id).ok_or_else(|| {
-                        DeltaError::UnknownMass {
-                            delta,
-                            component: component.clone(),
-                            mass: id.clone(),
-                        }
-                    })?;
-                    lm.mass *= factor;
-                    lm.inertia = lm.inertia.map(|row| row.map(|x| x * factor));
-                }
-                None => {
-                    for lm in &mut c.masses {
-                        lm.mass *= factor;
-                        lm.inertia = lm.inertia.map(|row| row.map(|x| x * factor));
-                    }
-                    for e in &mut c.elements {
-                        let s = &mut e.section;
-                        s.structural_mass *= factor;
-                        s.nonstructural_mass *= factor;
-                        s.torsional_inertia *= factor;
-                    }
-                }
-            }
-            let change = component_mass(c) - before;
-            if before == 0.0 {
-                warnings.push(format!(
-                    "delta {delta}: component \"{component}\" has no mass; scaling it has no effect"
-                ));
-            }
-            Ok(DeltaOutcome::MassScaled {
-                mass_change: change,
-            })
-        }
+        } => scale_mass(m, delta, component, mass.as_ref(), *factor, warnings),
         DesignDelta::MoveMass {
             component,
             mass,
             offset,
-        } => {
-            check_offset(delta, offset)?;
-            let ci = resolve(m, delta, std::slice::from_ref(component))?[0];
-            let lm = m.components[ci]
-                .masses
-                .iter_mut()
-                .find(|lm| &lm.id == mass)
-                .ok_or_else(|| DeltaError::UnknownMass {
-                    delta,
-                    component: component.clone(),
-                    mass: mass.clone(),
-                })?;
-            for (x, o) in lm.offset.iter_mut().zip(offset) {
-                if *o != 0.0 {
-                    *x += o;
-                }
-            }
-            Ok(DeltaOutcome::MassMoved { mass: lm.mass })
-        }
+        } => move_mass(m, delta, component, mass, offset),
         DesignDelta::ScaleSection {
             components,
             property,
@@ -214,23 +119,11 @@ fn apply_one(
         DesignDelta::Sweep {
             components,
             angle_deg,
-        }
-        | DesignDelta::Dihedral {
+        } => rotate_components(m, delta, components, *angle_deg, Turn::Sweep, warnings),
+        DesignDelta::Dihedral {
             components,
             angle_deg,
-        } => {
-            let turn = if matches!(d, DesignDelta::Sweep { .. }) {
-                Turn::Sweep
-            } else {
-                Turn::Dihedral
-            };
-            let selected = resolve(m, delta, components)?;
-            let lumped_mass = rotate(m, delta, &selected, *angle_deg, turn, warnings)?;
-            Ok(DeltaOutcome::Rotated {
-                components: selected.len(),
-                lumped_mass,
-            })
-        }
+        } => rotate_components(m, delta, components, *angle_deg, Turn::Dihedral, warnings),
         DesignDelta::ScaleSurface {
             components,
             factor,
@@ -251,6 +144,167 @@ fn apply_one(
             Ok(DeltaOutcome::MadeRigid { links, masters })
         }
     }
+}
+
+/// The wing box stiffness delta on the named components, or on every wing if none is named.
+fn wing_stiffness(
+    m: &mut StickModel,
+    delta: usize,
+    components: &[String],
+    normalised_i11: f64,
+    warnings: &mut Vec<String>,
+) -> Result<DeltaOutcome, DeltaError> {
+    let selected = if components.is_empty() {
+        let wings: Vec<usize> = (0..m.components.len())
+            .filter(|&c| m.components[c].kind == ComponentKind::Wing)
+            .collect();
+        if wings.is_empty() {
+            return Err(DeltaError::EmptySelection {
+                delta,
+                what: "no components named and none of kind \"wing\"".into(),
+            });
+        }
+        wings
+    } else {
+        resolve(m, delta, components)?
+    };
+    apply_wing_stiffness(m, delta, &selected, normalised_i11, warnings)
+        .map(DeltaOutcome::WingStiffness)
+}
+
+/// Every selected component moved by `offset`, with the mass it carries.
+fn translate_components(
+    m: &mut StickModel,
+    delta: usize,
+    components: &[String],
+    offset: &[f64; 3],
+) -> Result<DeltaOutcome, DeltaError> {
+    check_offset(delta, offset)?;
+    let selected = resolve(m, delta, components)?;
+    Ok(DeltaOutcome::Translated {
+        moved_mass: selected
+            .iter()
+            .map(|&c| translate(&mut m.components[c], offset))
+            .sum(),
+    })
+}
+
+/// The first component moved by `offset`, the second by its mirror image about y = 0.
+fn translate_symmetric(
+    m: &mut StickModel,
+    delta: usize,
+    components: &[String],
+    offset: &[f64; 3],
+) -> Result<DeltaOutcome, DeltaError> {
+    check_offset(delta, offset)?;
+    let selected = resolve(m, delta, components)?;
+    let mirrored = [offset[0], -offset[1], offset[2]];
+    let right = translate(&mut m.components[selected[0]], offset);
+    let left = translate(&mut m.components[selected[1]], &mirrored);
+    Ok(DeltaOutcome::Translated {
+        moved_mass: right + left,
+    })
+}
+
+/// One lumped mass (with its inertia) scaled, or all of a component's mass: lumped masses,
+/// element masses and torsional inertias.
+fn scale_mass(
+    m: &mut StickModel,
+    delta: usize,
+    component: &String,
+    mass: Option<&String>,
+    factor: f64,
+    warnings: &mut Vec<String>,
+) -> Result<DeltaOutcome, DeltaError> {
+    if !(factor.is_finite() && factor > 0.0) {
+        return Err(DeltaError::InvalidValue {
+            delta,
+            field: "factor",
+            value: factor,
+            expected: "a finite positive mass factor",
+        });
+    }
+    let ci = resolve(m, delta, std::slice::from_ref(component))?[0];
+    let c = &mut m.components[ci];
+    let before = component_mass(c);
+    match mass {
+        Some(id) => {
+            let lm = c.masses.iter_mut().find(|lm| &lm.id == id).ok_or_else(|| {
+                DeltaError::UnknownMass {
+                    delta,
+                    component: component.clone(),
+                    mass: id.clone(),
+                }
+            })?;
+            lm.mass *= factor;
+            lm.inertia = lm.inertia.map(|row| row.map(|x| x * factor));
+        }
+        None => {
+            for lm in &mut c.masses {
+                lm.mass *= factor;
+                lm.inertia = lm.inertia.map(|row| row.map(|x| x * factor));
+            }
+            for e in &mut c.elements {
+                let s = &mut e.section;
+                s.structural_mass *= factor;
+                s.nonstructural_mass *= factor;
+                s.torsional_inertia *= factor;
+            }
+        }
+    }
+    let change = component_mass(c) - before;
+    if before == 0.0 {
+        warnings.push(format!(
+            "delta {delta}: component \"{component}\" has no mass; scaling it has no effect"
+        ));
+    }
+    Ok(DeltaOutcome::MassScaled {
+        mass_change: change,
+    })
+}
+
+/// A lumped mass's offset from its node moved by `offset`.
+fn move_mass(
+    m: &mut StickModel,
+    delta: usize,
+    component: &String,
+    mass: &String,
+    offset: &[f64; 3],
+) -> Result<DeltaOutcome, DeltaError> {
+    check_offset(delta, offset)?;
+    let ci = resolve(m, delta, std::slice::from_ref(component))?[0];
+    let lm = m.components[ci]
+        .masses
+        .iter_mut()
+        .find(|lm| &lm.id == mass)
+        .ok_or_else(|| DeltaError::UnknownMass {
+            delta,
+            component: component.clone(),
+            mass: mass.clone(),
+        })?;
+    for (x, o) in lm.offset.iter_mut().zip(offset) {
+        if *o != 0.0 {
+            *x += o;
+        }
+    }
+    Ok(DeltaOutcome::MassMoved { mass: lm.mass })
+}
+
+/// The selected components turned by a sweep or dihedral change of `angle_deg`.
+fn rotate_components(
+    m: &mut StickModel,
+    delta: usize,
+    components: &[String],
+    angle_deg: f64,
+    turn: Turn,
+    warnings: &mut Vec<String>,
+) -> Result<DeltaOutcome, DeltaError> {
+    let selected = resolve(m, delta, components)?;
+    let lumped_mass = rotate(m, delta, &selected, angle_deg, turn, warnings)?;
+    Ok(DeltaOutcome::Rotated {
+        components: selected.len(),
+        lumped_mass,
+    })
 }
 
 /// Multiplies `property` of the selected components' elements (within `span` of η if given).

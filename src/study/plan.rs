@@ -14,11 +14,12 @@ use std::io::Write;
 
 use serde::Serialize;
 
-use super::apply::apply;
+use super::apply::{AppliedModel, apply};
 use super::definition::{ExpandedGust, StudyDefinition, StudyError};
 use super::delta::DesignDelta;
 use super::monitor::{Monitor, resolve_monitors};
 use super::parameter::{ParameterAxis, check_names};
+use super::range::ParameterRange;
 use super::sensitivity::{Grid, Scheme};
 use crate::analysis::{
     ANALYSIS_SCHEMA, AnalysisOptions, AnalysisRequest, FlightSpec, KinematicsChoice, ModelSource,
@@ -250,6 +251,48 @@ fn write_suffix<W: Write>(
 /// each parameter's deltas at every grid value, shares identical models and analyses.
 pub fn plan(study: &StudyDefinition, model: &StickModel) -> Result<StudyPlan, StudyError> {
     study.check()?;
+    let monitors = checked_monitors(study, model)?;
+    let grids = study.grids()?;
+    let gusts = study.expand_gusts()?;
+    let mut points = DesignPoints::default();
+    let unchanged = apply(model, &[]).ok().map(|a| a.model);
+    let parameters = study
+        .parameters
+        .iter()
+        .zip(grids)
+        .enumerate()
+        .map(|(i, (range, grid))| {
+            parameter_plan(i, range, grid, model, unchanged.as_ref(), &mut points)
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let (analyses, mapping) = plan_analyses(study, &points.prefixes, &gusts)?;
+    let requested_design_points: usize = parameters.iter().map(|p| p.grid.len()).sum();
+    let requested_analyses = requested_design_points * gusts.len() * KINEMATICS.len();
+    Ok(StudyPlan {
+        code_version: CODE_VERSION,
+        flight: study.flight,
+        trim: study.trim.clone(),
+        monitors,
+        options: study.options,
+        allowable_error: study.allowable_error,
+        gusts,
+        parameters,
+        design_points: points.design_points,
+        shared_count: requested_analyses - analyses.len(),
+        analyses,
+        mapping,
+        requested_design_points,
+        requested_analyses,
+        models: points.models,
+    })
+}
+
+/// The monitored quantities of `study` on `model`, with the pitch trim variable checked too:
+/// every issue of both at once.
+fn checked_monitors(
+    study: &StudyDefinition,
+    model: &StickModel,
+) -> Result<Vec<Monitor>, StudyError> {
     let mut issues: Vec<crate::model::ValidationIssue> = pitch_control_issue(&study.trim, model)
         .into_iter()
         .collect();
@@ -267,98 +310,129 @@ pub fn plan(study: &StudyDefinition, model: &StickModel) -> Result<StudyPlan, St
     if !issues.is_empty() {
         return Err(StudyError::Invalid { issues });
     }
-    let grids = study.grids()?;
-    let gusts = study.expand_gusts()?;
-    let mut design_points: Vec<DesignPoint> = Vec::new();
-    let mut models: Vec<StickModel> = Vec::new();
-    let mut prefixes: Vec<Fnv> = Vec::new();
-    let mut by_model: BTreeMap<u64, usize> = BTreeMap::new();
-    let mut parameters = Vec::with_capacity(grids.len());
-    let unchanged = apply(model, &[]).ok().map(|a| a.model);
-    for (i, (range, grid)) in study.parameters.iter().zip(grids).enumerate() {
-        let path = format!("$.parameters[{i}]");
-        check_names(&range.parameter, model).map_err(|u| StudyError::Invalid {
-            issues: vec![crate::model::ValidationIssue {
-                code: if u.path.ends_with(".mass") {
-                    "unknown_mass"
-                } else {
-                    "unknown_component"
-                },
-                path: format!("{path}{}", u.path),
-                found: u.found,
-                expected: u.expected,
-            }],
-        })?;
-        let axis = range.parameter.generic();
-        let mut points = Vec::with_capacity(grid.len());
-        let mut warnings = Vec::new();
-        for k in grid.ks() {
-            let value = grid.value(k);
-            let deltas = axis.deltas(value);
-            let applied = apply(model, &deltas).map_err(|source| StudyError::Delta {
-                path: delta_path(&range.parameter, &path, &source),
-                value,
-                source,
-            })?;
-            if k == 0
-                && unchanged
-                    .as_ref()
-                    .is_some_and(|u| !same_design(u, &applied.model))
-            {
-                warnings.push(format!(
-                    "{path}: the deltas change the model at the baseline value {value}, so ζ is \
-                     about another design than the unchanged model"
-                ));
+    Ok(monitors)
+}
+
+/// The unique models of a study as they are found, with their key prefixes.
+#[derive(Default)]
+struct DesignPoints {
+    design_points: Vec<DesignPoint>,
+    models: Vec<StickModel>,
+    prefixes: Vec<Fnv>,
+    by_model: BTreeMap<u64, usize>,
+}
+
+impl DesignPoints {
+    /// The design point of `applied` (a new one unless an identical model has one), with
+    /// `member` added to it; a key shared by different models is an error at `path`.
+    fn add(
+        &mut self,
+        applied: AppliedModel,
+        deltas: Vec<DesignDelta>,
+        member: Member,
+        path: &str,
+    ) -> Result<usize, StudyError> {
+        let mut model_hash = Fnv::new();
+        model_hash.json(&applied.model);
+        match self.by_model.get(&model_hash.0) {
+            Some(&dp) if self.models[dp] == applied.model => {
+                self.design_points[dp].members.push(member);
+                Ok(dp)
             }
-            let member = Member {
-                parameter: i,
-                k,
-                value,
-            };
-            let mut model_hash = Fnv::new();
-            model_hash.json(&applied.model);
-            let dp = match by_model.get(&model_hash.0) {
-                Some(&dp) if models[dp] == applied.model => {
-                    design_points[dp].members.push(member);
-                    dp
-                }
-                Some(_) => {
-                    return Err(StudyError::KeyCollision {
-                        path: path.clone(),
-                        key: hex(model_hash.0),
-                    });
-                }
-                None => {
-                    let mut prefix = Fnv::new();
-                    write_prefix(&mut prefix, &applied.model);
-                    by_model.insert(model_hash.0, design_points.len());
-                    design_points.push(DesignPoint {
-                        model_key: hex(model_hash.0),
-                        members: vec![member],
-                        deltas,
-                        warnings: applied.warnings,
-                    });
-                    models.push(applied.model);
-                    prefixes.push(prefix);
-                    design_points.len() - 1
-                }
-            };
-            points.push(dp);
+            Some(_) => Err(StudyError::KeyCollision {
+                path: path.to_string(),
+                key: hex(model_hash.0),
+            }),
+            None => {
+                let mut prefix = Fnv::new();
+                write_prefix(&mut prefix, &applied.model);
+                self.by_model.insert(model_hash.0, self.design_points.len());
+                self.design_points.push(DesignPoint {
+                    model_key: hex(model_hash.0),
+                    members: vec![member],
+                    deltas,
+                    warnings: applied.warnings,
+                });
+                self.models.push(applied.model);
+                self.prefixes.push(prefix);
+                Ok(self.design_points.len() - 1)
+            }
         }
-        parameters.push(ParameterPlan {
-            parameter: range.parameter.name().into(),
-            unit: range.parameter.unit().into(),
-            label: range.label.clone(),
-            path,
-            scheme: range.scheme,
-            grid,
-            design_points: points,
-            warnings,
-        });
     }
+}
+
+/// Parameter `i` of the study: its deltas applied to `model` at every grid value, each model
+/// added to `points`.
+fn parameter_plan(
+    i: usize,
+    range: &ParameterRange,
+    grid: Grid,
+    model: &StickModel,
+    unchanged: Option<&StickModel>,
+    points: &mut DesignPoints,
+) -> Result<ParameterPlan, StudyError> {
+    let path = format!("$.parameters[{i}]");
+    check_names(&range.parameter, model).map_err(|u| StudyError::Invalid {
+        issues: vec![crate::model::ValidationIssue {
+            code: if u.path.ends_with(".mass") {
+                "unknown_mass"
+            } else {
+                "unknown_component"
+            },
+            path: format!("{path}{}", u.path),
+            found: u.found,
+            expected: u.expected,
+        }],
+    })?;
+    let axis = range.parameter.generic();
+    let mut design_points = Vec::with_capacity(grid.len());
+    let mut warnings = Vec::new();
+    for k in grid.ks() {
+        let value = grid.value(k);
+        let deltas = axis.deltas(value);
+        let applied = apply(model, &deltas).map_err(|source| StudyError::Delta {
+            path: delta_path(&range.parameter, &path, &source),
+            value,
+            source,
+        })?;
+        if k == 0 && unchanged.is_some_and(|u| !same_design(u, &applied.model)) {
+            warnings.push(format!(
+                "{path}: the deltas change the model at the baseline value {value}, so ζ is \
+                 about another design than the unchanged model"
+            ));
+        }
+        let member = Member {
+            parameter: i,
+            k,
+            value,
+        };
+        design_points.push(points.add(applied, deltas, member, &path)?);
+    }
+    Ok(ParameterPlan {
+        parameter: range.parameter.name().into(),
+        unit: range.parameter.unit().into(),
+        label: range.label.clone(),
+        path,
+        scheme: range.scheme,
+        grid,
+        design_points,
+        warnings,
+    })
+}
+
+/// `[design point][gust] → [linear, nonlinear]` analysis index.
+type AnalysisMapping = Vec<Vec<[usize; 2]>>;
+
+/// The analyses of every design point × gust × kinematics, identical ones once (by content
+/// key), and the mapping `[design point][gust] → [linear, nonlinear]` analysis.
+fn plan_analyses(
+    study: &StudyDefinition,
+    prefixes: &[Fnv],
+    gusts: &[ExpandedGust],
+) -> Result<(Vec<PlannedAnalysis>, AnalysisMapping), StudyError> {
     let mut analyses: Vec<PlannedAnalysis> = Vec::new();
     let mut by_key: BTreeMap<u64, usize> = BTreeMap::new();
-    let mut mapping = Vec::with_capacity(design_points.len());
+    let mut mapping = Vec::with_capacity(prefixes.len());
     for (dp, prefix) in prefixes.iter().enumerate() {
         let mut row = Vec::with_capacity(gusts.len());
         for (g, gust) in gusts.iter().enumerate() {
@@ -403,25 +477,7 @@ pub fn plan(study: &StudyDefinition, model: &StickModel) -> Result<StudyPlan, St
         }
         mapping.push(row);
     }
-    let requested_design_points: usize = parameters.iter().map(|p| p.grid.len()).sum();
-    let requested_analyses = requested_design_points * gusts.len() * KINEMATICS.len();
-    Ok(StudyPlan {
-        code_version: CODE_VERSION,
-        flight: study.flight,
-        trim: study.trim.clone(),
-        monitors,
-        options: study.options,
-        allowable_error: study.allowable_error,
-        gusts,
-        parameters,
-        design_points,
-        shared_count: requested_analyses - analyses.len(),
-        analyses,
-        mapping,
-        requested_design_points,
-        requested_analyses,
-        models,
-    })
+    Ok((analyses, mapping))
 }
 
 /// Where a delta error points: a generic parameter's delta (`$.parameters[2].deltas[0]`), or the
