@@ -154,6 +154,8 @@ pub enum CliError {
     #[error("writing CSV: {0}")]
     Csv(#[from] csv::Error),
     #[error(transparent)]
+    Encode(#[from] flexloads::jobs::EncodeError),
+    #[error(transparent)]
     Summary(#[from] flexloads::analysis::SummaryError),
     #[error("benchmark failed: {0}")]
     Bench(String),
