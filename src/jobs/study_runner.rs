@@ -131,7 +131,7 @@ fn run_design_point(
     };
     let pg = match f.prandtl_glauert() {
         Ok(pg) => pg,
-        Err(e) => return fail_all(format!("flight: {e}")),
+        Err(e) => return fail_all(e.into()),
     };
     let system = match AeroelasticModel::compressible(
         &model,
