@@ -4,6 +4,7 @@
 pub mod aero;
 pub mod analysis;
 pub mod api;
+pub mod dashboard;
 pub mod jobs;
 pub mod kinematics;
 pub mod model;

@@ -33,6 +33,8 @@ const LAYERS: &[(&str, &[&str])] = &[
         "api",
         &["model", "kinematics", "analysis", "study", "store", "jobs"],
     ),
+    // Serves files only; the browser calls `/v1`.
+    ("dashboard", &["api"]),
     // The binary: every layer through `flexloads::`, its own files through `crate::`.
     ("cli", &["cli"]),
 ];

@@ -23,7 +23,7 @@ use axum::routing::{get, post};
 
 pub use error::{ApiError, ApiResult};
 pub use ops::Metrics;
-pub use server::{ServeConfig, ServeError, serve, shutdown_signal};
+pub use server::{ServeConfig, ServeError, serve, serve_app, shutdown_signal};
 
 use crate::jobs::{SubmissionLimits, WorkerStats};
 use crate::store::{Store, Tenant};

@@ -68,6 +68,15 @@ pub async fn shutdown_signal() {
 
 /// Runs the service until a shutdown signal.
 pub async fn serve(config: ServeConfig) -> Result<(), ServeError> {
+    serve_app(config, router).await
+}
+
+/// Runs the service with the routes `app` builds on the shared state (the `/v1` router, or a
+/// layer above `api` that adds its own routes to it) until a shutdown signal.
+pub async fn serve_app(
+    config: ServeConfig,
+    app: fn(AppState) -> axum::Router,
+) -> Result<(), ServeError> {
     let store = Store::connect(&config.database_url).await?;
     let loopback = config.bind.ip().is_loopback();
     let require_keys = config.require_keys || !loopback;
@@ -125,7 +134,7 @@ pub async fn serve(config: ServeConfig) -> Result<(), ServeError> {
         let _ = stopping.send(true);
     };
     let server = std::future::IntoFuture::into_future(
-        axum::serve(listener, router(state)).with_graceful_shutdown(signalled),
+        axum::serve(listener, app(state)).with_graceful_shutdown(signalled),
     );
     let mut signal = shutdown;
     let overdue = async move {

@@ -7,7 +7,8 @@ use std::process::ExitCode;
 use std::time::Duration;
 
 use clap::{Args, Subcommand};
-use flexloads::api::{ServeConfig, ServiceLimits, serve};
+use flexloads::api::{ServeConfig, ServiceLimits};
+use flexloads::dashboard::serve;
 use flexloads::jobs::{WorkerConfig, WorkerPool, default_threads};
 use flexloads::store::{DEFAULT_DATABASE_URL, Store};
 

@@ -1,0 +1,4 @@
+//! Support for the dashboard's browser tests.
+#![allow(dead_code)]
+
+pub mod webdriver;
