@@ -7,7 +7,7 @@ export function esc(v) {
 /** A number with `digits` significant digits; "–" when absent. */
 export function num(v, digits = 4) {
   if (v === null || v === undefined || !Number.isFinite(Number(v))) return "–";
-  const x = Number(v);
+  const x = Math.abs(Number(v)) < 1e-12 ? 0 : Number(v);
   if (x !== 0 && (Math.abs(x) >= 1e6 || Math.abs(x) < 1e-3)) return x.toExponential(digits - 1);
   return Number(x.toPrecision(digits)).toString();
 }

@@ -34,7 +34,7 @@ function view({ id, title, comps, u, v, flipU, unit, cg, uLabel, vLabel }) {
   });
   if (pts.length === 0) return "<p>No nodes.</p>";
   const U = niceTicks(Math.min(...pts.map(pu)), Math.max(...pts.map(pu)), 8);
-  const V = niceTicks(Math.min(...pts.map((p) => p[v])), Math.max(...pts.map((p) => p[v])), 5);
+  const V = niceTicks(Math.min(...pts.map((p) => p[v])), Math.max(...pts.map((p) => p[v])), 8);
   const width = 620;
   const left = 56;
   const top = 24;
