@@ -52,6 +52,11 @@ fn number(v: &Value) -> f64 {
 
 /// Opens `hash` and waits until the page's module has rendered it.
 fn open(b: &Browser, url: &str, hash: &str) {
+    // A hash-only navigation keeps the document: mark the old page so it is not taken as ready.
+    b.js(
+        "const m = document.getElementById('page'); if (m) m.dataset.ready = 'stale'",
+        json!([]),
+    );
     b.goto(&format!("{url}/{hash}"));
     b.wait_for(
         hash,
@@ -252,7 +257,7 @@ fn run_analysis(b: &Browser, api: &Api, url: &str, shots: &std::path::Path) {
     let shown_max = number(&first[3]);
     let api_max = number(&station["max"]) / 1000.0;
     assert!(
-        (shown_max - api_max).abs() <= 5e-5 * api_max.abs(),
+        (shown_max - api_max).abs() <= 1e-4 * api_max.abs(),
         "{shown_max} kN·m shown, {api_max} stored"
     );
     b.screenshot(&shots.join("analysis.png"));

@@ -6,6 +6,8 @@ use axum::http::{StatusCode, header};
 use axum::response::{IntoResponse, Response};
 use axum::routing::get;
 
+use crate::api::ApiError;
+
 /// Name, media type and contents of every file under `/assets/`.
 const FILES: &[(&str, &str, &str)] = &[
     ("app.js", JS, include_str!("assets/app.js")),
@@ -47,12 +49,13 @@ async fn index() -> Response {
 async fn asset(Path(name): Path<String>) -> Response {
     match FILES.iter().find(|(n, _, _)| *n == name) {
         Some((_, media, body)) => file(media, body),
-        None => (
+        // The API's error shape, as for any unknown path.
+        None => ApiError::new(
             StatusCode::NOT_FOUND,
-            [(header::CONTENT_TYPE, "text/plain; charset=utf-8")],
+            "not_found",
             format!("no dashboard file {name:?}"),
         )
-            .into_response(),
+        .into_response(),
     }
 }
 
@@ -67,4 +70,39 @@ fn file(media: &'static str, body: &'static str) -> Response {
         body,
     )
         .into_response()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::FILES;
+
+    /// Every file of `assets/` is served, and every module a page imports is one of them.
+    #[test]
+    fn every_asset_is_served_and_every_import_resolves() {
+        let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/src/dashboard/assets");
+        let served: Vec<&str> = FILES.iter().map(|(n, _, _)| *n).collect();
+        for entry in std::fs::read_dir(dir).expect("assets folder") {
+            let path = entry.expect("entry").path();
+            let name = path
+                .file_name()
+                .and_then(|n| n.to_str())
+                .unwrap_or_default();
+            if path.is_file() && name != "index.html" {
+                assert!(served.contains(&name), "{name} is not in FILES");
+            }
+        }
+        for (name, _, text) in FILES {
+            for line in text.lines().filter(|l| l.starts_with("import ")) {
+                let target = line
+                    .split("from \"./")
+                    .nth(1)
+                    .and_then(|t| t.split('"').next())
+                    .unwrap_or_else(|| panic!("{name}: an import not from ./: {line}"));
+                assert!(
+                    served.contains(&target),
+                    "{name} imports {target}, not served"
+                );
+            }
+        }
+    }
 }

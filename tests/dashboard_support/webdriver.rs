@@ -17,7 +17,7 @@ pub struct Browser {
     driver: Child,
     base: String,
     agent: ureq::Agent,
-    _profile: std::path::PathBuf,
+    profile: std::path::PathBuf,
 }
 
 fn free_port() -> u16 {
@@ -86,7 +86,7 @@ impl Browser {
             driver,
             base: root,
             agent,
-            _profile: profile,
+            profile,
         };
         let v = b.call("POST", "/session", Some(caps));
         let id = v["sessionId"]
@@ -204,7 +204,7 @@ impl Drop for Browser {
         let _ = self.agent.delete(&self.base).call();
         let _ = self.driver.kill();
         let _ = self.driver.wait();
-        let _ = std::fs::remove_dir_all(&self._profile);
+        let _ = std::fs::remove_dir_all(&self.profile);
     }
 }
 
