@@ -52,12 +52,16 @@ fn number(v: &Value) -> f64 {
 
 /// Opens `hash` and waits until the page's module has rendered it.
 fn open(b: &Browser, url: &str, hash: &str) {
-    // A hash-only navigation keeps the document: mark the old page so it is not taken as ready.
-    b.js(
-        "const m = document.getElementById('page'); if (m) m.dataset.ready = 'stale'",
-        json!([]),
+    // A hash-only navigation keeps the document: mark the old page so it is not taken as
+    // ready (the same hash again is no navigation at all: the page stays as it is).
+    let here = b.js(
+        "if (location.hash === arguments[0]) return true; \
+         const m = document.getElementById('page'); if (m) m.dataset.ready = 'stale'; return false",
+        json!([hash]),
     );
-    b.goto(&format!("{url}/{hash}"));
+    if here != json!(true) {
+        b.goto(&format!("{url}/{hash}"));
+    }
     b.wait_for(
         hash,
         "const m = document.getElementById('page'); return m && m.dataset.ready === 'true'",

@@ -10,7 +10,7 @@ use serde_json::{Value, json};
 
 pub const CHROMEDRIVER: &str = "/usr/bin/chromedriver";
 pub const CHROMIUM: &str = "/usr/bin/chromium";
-const ELEMENT: &str = "element-6066-11e4-a52b-4f77ef2ae6f2";
+const ELEMENT: &str = "element-6066-11e4-a52e-4f735466cecf";
 
 /// A chromedriver process and one browser session; both end when dropped.
 pub struct Browser {
@@ -89,7 +89,7 @@ impl Browser {
             profile,
         };
         let v = b.call("POST", "/session", Some(caps));
-        let id = v["sessionId"]
+        let id = v["value"]["sessionId"]
             .as_str()
             .unwrap_or_else(|| panic!("no WebDriver session: {v}"))
             .to_string();

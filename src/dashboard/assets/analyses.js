@@ -120,13 +120,14 @@ export async function renderOne(main, id) {
     const inc = (a.nonlinear_increment || []).map((d) => `<tr><td>${esc(d.station)}</td><td class="n">${kNm(d.one_g)}</td><td class="n">${kNm(d.max)}</td><td class="n">${kNm(d.min)}</td></tr>`).join("");
     main.innerHTML = `<h1>Analysis <code>${esc(a.id)}</code></h1>
     <p>Status: <strong id="analysis-status" class="status-${esc(a.status)}">${esc(a.status)}</strong> · model <a href="#/models/${esc(a.model_id)}"><code>${esc(a.model_id)}</code></a> · submitted ${esc(when(a.created_at))}${busy ? " · refreshing every 2 s" : ""}</p>
-    ${stations.length ? `<section><label>station <select id="station">${stations.map((s) => `<option${s === "wing_root_right" ? " selected" : ""}>${esc(s)}</option>`).join("")}</select></label><div id="bending"></div></section>` : ""}
+    ${stations.length && !busy ? `<section><label>station <select id="station">${stations.map((s) => `<option${s === "wing_root_right" ? " selected" : ""}>${esc(s)}</option>`).join("")}</select></label><div id="bending"></div></section>` : ""}
     ${inc ? `<section><h2>Nonlinear increment of the peaks (nonlinear − linear)</h2><div class="scroll"><table id="increments"><thead><tr><th>station</th><th class="n">Δ 1 g [kN·m]</th><th class="n">Δ max [kN·m]</th><th class="n">Δ min [kN·m]</th></tr></thead><tbody>${inc}</tbody></table></div></section>` : ""}
     <section><h2>Station peaks (bending moment)</h2>${peaksTable(runs)}</section>
     <section><h2>Tip deflection</h2>${tipsTable(runs)}</section>
     <section><h2>Rigid-body states</h2><div id="rigid"></div></section>
     <section><h2>Trim and diagnostics</h2>${diagnostics(runs)}</section>`;
-    if (stations.length) {
+    // Histories are served once both runs are done (a running run's answer is 409).
+    if (stations.length && !busy) {
       const sel = main.querySelector("#station");
       sel.addEventListener("change", () => bendingFigures(main, id, sel.value));
       await bendingFigures(main, id, sel.value);
