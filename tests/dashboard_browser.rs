@@ -275,6 +275,13 @@ fn dashboard_in_headless_chromium() {
     let api = Api::new(&url, Some(&key));
     let shots = screenshots();
     let b = Browser::start(1280, 800);
+    // The screenshots are of the viewport: make it 1280×800 (the window adds its frame).
+    let frame = b.js(
+        "return [window.outerWidth - window.innerWidth, window.outerHeight - window.innerHeight]",
+        json!([]),
+    );
+    let extra = |i: usize| frame[i].as_u64().unwrap_or(0) as u32;
+    b.set_size(1280 + extra(0), 800 + extra(1));
 
     // Without a key the pages say so; with it the tenant's (empty) lists show.
     open(&b, &url, "#/models");
