@@ -70,6 +70,15 @@ pub async fn shutdown_signal() {
 
 /// Runs the service until a shutdown signal.
 pub async fn serve(config: ServeConfig) -> Result<(), ServeError> {
+    serve_app(config, router).await
+}
+
+/// Runs the service with the routes `app` builds on the shared state (the `/v1` router, or a
+/// layer above `api` that adds its own routes to it) until a shutdown signal.
+pub async fn serve_app(
+    config: ServeConfig,
+    app: fn(AppState) -> axum::Router,
+) -> Result<(), ServeError> {
     let store = Store::connect(&config.database_url).await?;
     let loopback = config.bind.ip().is_loopback();
     let require_keys = config.require_keys || !loopback;
@@ -126,7 +135,7 @@ pub async fn serve(config: ServeConfig) -> Result<(), ServeError> {
         }
         let _ = stopping.send(true);
     };
-    let app = router(state).layer(axum::middleware::from_fn_with_state(
+    let app = app(state).layer(axum::middleware::from_fn_with_state(
         config.connections.request,
         request_deadline,
     ));
