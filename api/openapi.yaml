@@ -803,6 +803,12 @@ components:
         in_plane_moment: { type: array, items: { type: number } }
         torsion: { type: array, items: { type: number } }
         shear: { type: array, items: { type: number } }
+        fx: { type: array, items: { type: number }, description: "Force along the station's own x axis [N] (stations with axes only)" }
+        fy: { type: array, items: { type: number }, description: "Force along the station's y axis [N]" }
+        fz: { type: array, items: { type: number }, description: "Force along the station's z axis [N]" }
+        mx: { type: array, items: { type: number }, description: "Moment about the station's x axis [N·m]" }
+        my: { type: array, items: { type: number }, description: "Moment about the station's y axis [N·m]" }
+        mz: { type: array, items: { type: number }, description: "Moment about the station's z axis [N·m]" }
         plunge: { type: array, items: { type: number }, description: "[m], positive up" }
         plunge_rate: { type: array, items: { type: number }, description: "[m/s]" }
         pitch: { type: array, items: { type: number }, description: "[rad], positive nose up" }
