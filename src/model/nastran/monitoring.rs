@@ -106,6 +106,19 @@ pub(crate) fn stations(
         let Some((beam, end)) = chosen else {
             return Err(card.card_error("the model has no CBAR to put the station on"));
         };
+        // Loads are recovered about the element end; MONPNT1 sums them about its point.
+        let offset = distance(beam.ends[end], point);
+        if offset > 1e-3 {
+            warnings.push(Warning {
+                at: card.origin.clone(),
+                card: card.label(),
+                message: format!(
+                    "the point (X1–X3) is {offset:.3} m from grid {}, the element end the \
+                     station is put on; its moments are about that grid, not moved to the point",
+                    beam.ends[end]
+                ),
+            });
+        }
         out.stations.push(MonitoringStation {
             name,
             component: names[beam.component].clone(),
