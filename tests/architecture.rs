@@ -413,22 +413,13 @@ fn the_circle_check_sees_a_circle() {
 /// The longest function body, counted from the line of `fn` to that of its closing brace.
 const MAX_FUNCTION_LINES: usize = 100;
 
-const SPLIT_ELSEWHERE: &str = "split in progress (another branch)";
+/// Still to be split along what they do (issue 20, point 3).
+const SPLIT_ELSEWHERE: &str = "not split yet (open work of issue 20)";
 
 /// Functions allowed over [`MAX_FUNCTION_LINES`]: (`file under src/::name`, reason).
 const LONG_FUNCTIONS: &[(&str, &str)] = &[
-    ("model/validate.rs::run", SPLIT_ELSEWHERE),
-    ("model/validate.rs::component", SPLIT_ELSEWHERE),
-    (
-        "model/unit_loads/extract.rs::extract_stick",
-        SPLIT_ELSEWHERE,
-    ),
     (
         "model/unit_loads/flexibility.rs::stiffness_from_flexibility",
-        SPLIT_ELSEWHERE,
-    ),
-    (
-        "model/nastran/stick.rs::import_stick_model",
         SPLIT_ELSEWHERE,
     ),
     ("model/nastran/monitoring.rs::stations", SPLIT_ELSEWHERE),
@@ -440,15 +431,10 @@ const LONG_FUNCTIONS: &[(&str, &str)] = &[
     ),
     ("model/nastran/aero_cards.rs::read_aero", SPLIT_ELSEWHERE),
     ("model/nastran/beam_cards.rs::from_pbeam", SPLIT_ELSEWHERE),
-    ("study/apply.rs::apply_one", SPLIT_ELSEWHERE),
-    ("study/plan.rs::plan", SPLIT_ELSEWHERE),
     ("study/wing_box.rs::apply_wing_stiffness", SPLIT_ELSEWHERE),
     ("study/results.rs::evaluate_quantity", SPLIT_ELSEWHERE),
     ("study/range.rs::checked_grid", SPLIT_ELSEWHERE),
-    (
-        "reference/vfa.rs::vfa",
-        "the VFA generator, outside the physics folders split on this branch; not split yet",
-    ),
+    ("reference/vfa.rs::vfa", SPLIT_ELSEWHERE),
 ];
 
 /// The code with comments, string and character literals blanked (newlines kept), so that

@@ -22,7 +22,7 @@ mod trim_step;
 mod trim_tangent;
 
 /// The lower layers' failures a run can end with, for the service to classify.
-pub use crate::aero::GustError;
+pub use crate::aero::{CompressibilityError, GustError};
 pub use crate::structure::{FailureReason, NonlinearError, Reached};
 pub use aero_forcing::AeroForcing;
 pub use aeroelastic::{

@@ -310,11 +310,13 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
 mod tests {
     use super::*;
 
-    /// The tick labels of the x axis: the texts plotters centres under the plot area.
-    fn tick_texts(svg: &str) -> Vec<String> {
+    /// The tick labels of the x axis: numbers centred under the plot area (the y axis's are
+    /// right-aligned, the legend's left-aligned).
+    fn x_tick_values(svg: &str) -> Vec<f64> {
         svg.split("<text")
             .skip(1)
-            .filter_map(|t| t.split('>').nth(1)?.split('<').next().map(str::to_owned))
+            .filter(|t| t.contains("text-anchor=\"middle\"") && t.contains("dy=\"0.76em\""))
+            .filter_map(|t| t.split('>').nth(1)?.split('<').next()?.trim().parse().ok())
             .collect()
     }
 
@@ -335,18 +337,8 @@ mod tests {
         };
         let svg = chart.svg();
         assert!(svg.contains("time [s]") && svg.contains("M [N·m]"), "{svg}");
-        let labels = tick_texts(&svg);
-        let numbers: Vec<f64> = labels
-            .iter()
-            .filter_map(|t| t.parse::<f64>().ok())
-            .collect();
-        // The x axis (time) comes first in the mesh's labels: consecutive values of one axis.
-        let x: Vec<f64> = numbers
-            .iter()
-            .copied()
-            .filter(|v| *v >= 0.0 && *v <= 0.6)
-            .collect();
-        assert!(x.len() >= 4, "{labels:?}");
+        let x = x_tick_values(&svg);
+        assert!(x.len() >= 4, "{x:?}");
         let step = x[1] - x[0];
         let mantissa = step / 10f64.powf(step.log10().floor());
         assert!(

@@ -4,10 +4,9 @@
 use std::sync::Arc;
 
 use super::run_spec::{EncodeError, kinematics_name};
-use crate::aero::CompressibilityError;
 use crate::analysis::{
-    AeroelasticError, AnalysisError, FailureReason, GustError, GustRunError, MissingPeaks,
-    NonlinearError, TrimError,
+    AeroelasticError, AnalysisError, CompressibilityError, FailureReason, GustError, GustRunError,
+    MissingPeaks, NonlinearError, TrimError,
 };
 use crate::kinematics::Kinematics;
 use crate::model::ModelError;
