@@ -96,8 +96,8 @@ impl LineChart {
             .y_desc(&self.y_label)
             .x_labels(7)
             .y_labels(7)
-            .y_label_formatter(&|v| tick_label(*v))
-            .x_label_formatter(&|v| tick_label(*v))
+            .y_label_formatter(&|v| tick_label(*v, y1 - y0))
+            .x_label_formatter(&|v| tick_label(*v, x1 - x0))
             .light_line_style(WHITE)
             .bold_line_style(RGBColor(0xe4, 0xe4, 0xe4))
             .label_style((FONT, 12))
@@ -208,7 +208,7 @@ impl BarChart {
             .configure_mesh()
             .x_desc(&self.value_label)
             .x_labels(7)
-            .x_label_formatter(&|v| tick_label(*v))
+            .x_label_formatter(&|v| tick_label(*v, top))
             .y_labels(n)
             .y_label_formatter(&|v| match v {
                 SegmentValue::CenterOf(i) => {
@@ -272,10 +272,11 @@ impl BarChart {
     }
 }
 
-/// A tick value without the round-off of its computation (0.30000000000000004 → 0.3) and in
-/// scientific notation only where plain digits would be long.
-fn tick_label(v: f64) -> String {
-    if v == 0.0 {
+/// A tick value without the round-off of its computation (0.30000000000000004 → 0.3, and
+/// 1.4e-17 on an axis spanning 0.2 → 0) and in scientific notation only where plain digits
+/// would be long.
+fn tick_label(v: f64, span: f64) -> String {
+    if v.abs() <= 1e-9 * span.abs() {
         return "0".into();
     }
     let rounded = format!("{v:.10e}").parse::<f64>().unwrap_or(v);
@@ -356,11 +357,12 @@ mod tests {
 
     #[test]
     fn tick_labels_drop_round_off() {
-        assert_eq!(tick_label(0.30000000000000004), "0.3");
-        assert_eq!(tick_label(-2.0), "-2");
-        assert_eq!(tick_label(0.0), "0");
-        assert_eq!(tick_label(250_000.0), "250000");
-        assert_eq!(tick_label(2.5e7), "2.5×10^7");
-        assert_eq!(tick_label(2.0e7), "2×10^7");
+        assert_eq!(tick_label(0.30000000000000004, 1.0), "0.3");
+        assert_eq!(tick_label(1.3877787807814457e-17, 0.2), "0");
+        assert_eq!(tick_label(-2.0, 1.0), "-2");
+        assert_eq!(tick_label(0.0, 1.0), "0");
+        assert_eq!(tick_label(250_000.0, 1.0), "250000");
+        assert_eq!(tick_label(2.5e7, 1.0), "2.5×10^7");
+        assert_eq!(tick_label(2.0e7, 1.0), "2×10^7");
     }
 }
