@@ -26,9 +26,15 @@ if ! "$st" --version 2>/dev/null | grep -qF "$version"; then
     "$venv/bin/pip" install --quiet "schemathesis==$version"
 fi
 
-cargo build --quiet --locked --bin flexloads
+# FLEXLOADS_BIN: a binary already built (CI passes the one `cargo test` built, which a plain
+# `cargo build` would rebuild: the tests' dev-dependencies unify other features).
+bin="${FLEXLOADS_BIN:-}"
+if [ -z "$bin" ]; then
+    cargo build --quiet --locked --bin flexloads
+    bin="$target_dir/debug/flexloads"
+fi
 log="$tmp/serve.log"
-"$target_dir/debug/flexloads" serve --bind 127.0.0.1:0 --database-url "$database" --workers 1 >"$log" 2>&1 &
+"$bin" serve --bind 127.0.0.1:0 --database-url "$database" --workers 1 >"$log" 2>&1 &
 server=$!
 cleanup() { kill "$server" 2>/dev/null || true; wait "$server" 2>/dev/null || true; rm -rf "$tmp"; }
 trap cleanup EXIT
