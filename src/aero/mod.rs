@@ -20,6 +20,7 @@
 
 // Bottom to top: each file imports only files above it in this list.
 pub mod atmosphere;
+mod biot_savart;
 pub mod compressibility;
 pub mod downwash;
 pub mod flow;
