@@ -14,28 +14,7 @@ use std::time::Duration;
 
 use dashboard_support::webdriver::Browser;
 use serde_json::{Value, json};
-use service_support::{Api, BIN, ROOT, example, fresh_sqlite, serve};
-
-fn create_key(database_url: &str, tenant: &str) -> String {
-    let out = std::process::Command::new(BIN)
-        .args([
-            "keys",
-            "--database-url",
-            database_url,
-            "create",
-            "--tenant",
-            tenant,
-        ])
-        .output()
-        .expect("keys create");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: Value = serde_json::from_slice(&out.stdout).expect("key JSON");
-    v["key"].as_str().expect("key").to_string()
-}
+use service_support::{Api, ROOT, create_key, example, fresh_sqlite, serve};
 
 fn screenshots() -> PathBuf {
     let dir = PathBuf::from(ROOT).join("target/dashboard-screenshots");
@@ -270,7 +249,7 @@ fn run_analysis(b: &Browser, api: &Api, url: &str, shots: &std::path::Path) {
 #[test]
 fn dashboard_in_headless_chromium() {
     let database = fresh_sqlite();
-    let key = create_key(&database, "dashboard");
+    let key = create_key(&database, "dashboard", None);
     let (_server, url) = serve(&database, &["--workers", "2", "--require-keys"]);
     let api = Api::new(&url, Some(&key));
     let shots = screenshots();

@@ -6,33 +6,7 @@
 mod service_support;
 
 use serde_json::{Value, json};
-use service_support::{Api, BIN, example, fresh_postgres, fresh_sqlite, serve};
-
-fn create_key(database_url: &str, tenant: &str, quota: Option<i64>) -> String {
-    let mut args = vec![
-        "keys".to_string(),
-        "--database-url".into(),
-        database_url.into(),
-        "create".into(),
-        "--tenant".into(),
-        tenant.into(),
-    ];
-    if let Some(q) = quota {
-        args.push("--max-queued-runs".into());
-        args.push(q.to_string());
-    }
-    let out = std::process::Command::new(BIN)
-        .args(&args)
-        .output()
-        .expect("keys create");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: Value = serde_json::from_slice(&out.stdout).expect("key JSON");
-    v["key"].as_str().expect("key").to_string()
-}
+use service_support::{Api, BIN, create_key, example, fresh_postgres, fresh_sqlite, serve};
 
 fn error_of(v: &Value) -> (&str, Option<&str>) {
     (

@@ -482,3 +482,28 @@ pub fn first_event(base: &str, path: &str) -> String {
     }
     String::from_utf8_lossy(&got).into_owned()
 }
+
+/// A new API key of `tenant` (created with it), from `flexloads keys create`, with an optional
+/// queue quota.
+pub fn create_key(database_url: &str, tenant: &str, quota: Option<i64>) -> String {
+    let mut args = vec![
+        "keys".to_string(),
+        "--database-url".into(),
+        database_url.into(),
+        "create".into(),
+        "--tenant".into(),
+        tenant.into(),
+    ];
+    if let Some(q) = quota {
+        args.push("--max-queued-runs".into());
+        args.push(q.to_string());
+    }
+    let out = Command::new(BIN).args(&args).output().expect("keys create");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: Value = serde_json::from_slice(&out.stdout).expect("key JSON");
+    v["key"].as_str().expect("key").to_string()
+}
